@@ -1,0 +1,125 @@
+"""Shared pieces of the command line: output format, JSON output, user-error handling."""
+
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import click
+from rich.console import Console
+
+from smartloc.errors import InputFileError, SmartlocError, UserError
+
+__all__ = [
+    "EXIT_CHECK_FAILED",
+    "EXIT_OK",
+    "EXIT_USER_ERROR",
+    "LazyGroup",
+    "emit_json",
+    "err_console",
+    "format_option",
+    "out_console",
+]
+
+EXIT_OK = 0
+EXIT_CHECK_FAILED = 1
+EXIT_USER_ERROR = 2
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def out_console() -> Console:
+    """A rich console on standard output (made per call so tests can capture output)."""
+    return Console(file=sys.stdout, highlight=False, soft_wrap=True)
+
+
+def err_console() -> Console:
+    """A rich console on standard error."""
+    return Console(file=sys.stderr, highlight=False, soft_wrap=True)
+
+
+def format_option(func: F) -> F:
+    """Add ``--format text|json`` (stored as ``fmt``)."""
+    return click.option(
+        "--format",
+        "fmt",
+        type=click.Choice(["text", "json"]),
+        default="text",
+        show_default=True,
+        help="Output for people (text) or machines (json).",
+    )(func)
+
+
+def emit_json(data: Any) -> None:
+    """Write ``data`` as indented JSON on standard output."""
+    sys.stdout.write(json.dumps(data, indent=2, sort_keys=False, default=_json_default) + "\n")
+
+
+def _json_default(obj: Any) -> Any:
+    try:
+        import numpy as np
+
+        if isinstance(obj, np.generic):
+            return obj.item()
+        if isinstance(obj, np.ndarray):
+            return obj.tolist()
+    except ImportError:  # pragma: no cover - numpy is a dependency
+        pass
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def report_user_error(exc: UserError) -> None:
+    """Print a user error without a traceback (as JSON when ``--format json`` was asked)."""
+    if "--format" in sys.argv and "json" in sys.argv:
+        payload: dict[str, Any] = {"error": str(exc).splitlines()[0]}
+        if isinstance(exc, InputFileError):
+            payload["diagnostics"] = [d.to_dict() for d in exc.diagnostics]
+        sys.stdout.write(json.dumps(payload, indent=2) + "\n")
+        return
+    console = err_console()
+    if isinstance(exc, InputFileError):
+        console.print(f"[bold red]error:[/] {exc.summary}", markup=True)
+        for d in exc.diagnostics:
+            console.print(f"  {d.format()}", markup=False)
+    else:
+        console.print(f"[bold red]error:[/] {exc}", markup=True)
+
+
+class LazyGroup(click.Group):
+    """A click group whose subcommands are imported only when used.
+
+    ``lazy_commands`` maps a command name to ``"module.path:attribute"``, so ``smartloc --help``
+    stays fast and a command's heavy imports (numba, matplotlib) cost only that command.
+    User errors raised anywhere below are shown without a traceback and exit with status 2.
+    """
+
+    def __init__(
+        self, *args: Any, lazy_commands: dict[str, str] | None = None, **kwargs: Any
+    ) -> None:
+        super().__init__(*args, **kwargs)
+        self.lazy_commands: dict[str, str] = dict(lazy_commands or {})
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted({*super().list_commands(ctx), *self.lazy_commands})
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        if cmd_name in self.lazy_commands:
+            module_name, attr = self.lazy_commands[cmd_name].split(":")
+            command = getattr(importlib.import_module(module_name), attr)
+            if not isinstance(command, click.Command):  # pragma: no cover - programming error
+                raise TypeError(f"{self.lazy_commands[cmd_name]} is not a click command")
+            return command
+        return super().get_command(ctx, cmd_name)
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except UserError as exc:
+            report_user_error(exc)
+            ctx.exit(EXIT_USER_ERROR)
+        except SmartlocError as exc:
+            err_console().print(f"[bold red]error:[/] {exc}", markup=True)
+            ctx.exit(EXIT_USER_ERROR)
