@@ -16,7 +16,7 @@ __all__ = ["main"]
 #: Top-level commands: name -> "module:attribute". Each module owns its own commands.
 COMMANDS: dict[str, str] = {
     "net": "smartloc.cli.net_cmds:net",
-    "schema": "smartloc.cli.net_cmds:schema",
+    "bench": "smartloc.cli.bench_cmds:bench",
 }
 
 

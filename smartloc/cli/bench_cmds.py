@@ -1,0 +1,22 @@
+"""``smartloc bench ...``: benchmarks with JSON results that can be compared between runs."""
+
+from __future__ import annotations
+
+import click
+
+from smartloc.cli._common import LazyGroup
+
+__all__ = ["bench"]
+
+#: Benchmarks: name -> "module:attribute" of a click command.
+BENCHMARKS: dict[str, str] = {}
+
+
+@click.group(cls=LazyGroup, lazy_commands=BENCHMARKS)
+def bench() -> None:
+    """Measure speed (results as JSON with --format json; see docs/benchmarks.md).
+
+    \b
+    Example:
+      smartloc bench engine --format json > engine.json
+    """
