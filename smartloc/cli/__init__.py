@@ -17,6 +17,7 @@ __all__ = ["main"]
 COMMANDS: dict[str, str] = {
     "net": "smartloc.cli.net_cmds:net",
     "bench": "smartloc.cli.bench_cmds:bench",
+    "log": "smartloc.cli.log_cmds:log",
 }
 
 

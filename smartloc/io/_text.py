@@ -1,0 +1,96 @@
+"""Opening text files that may be gzip-compressed, and the skip/error bookkeeping of readers."""
+
+from __future__ import annotations
+
+import gzip
+import io
+from collections import Counter
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO
+
+from smartloc.errors import InputFileError
+
+__all__ = ["LineIssues", "open_text", "read_lines"]
+
+_GZIP_MAGIC = b"\x1f\x8b"
+
+
+def open_text(path: str | Path) -> IO[str]:
+    """Open a text file for reading, transparently decompressing gzip (by content, not name).
+
+    Raises:
+        InputFileError: The file does not exist or cannot be read.
+    """
+    p = Path(path)
+    try:
+        with p.open("rb") as probe:
+            magic = probe.read(2)
+    except FileNotFoundError:
+        raise InputFileError.single(
+            "file not found", file=str(path), hint="check the path (relative to where you run)"
+        ) from None
+    except IsADirectoryError:
+        raise InputFileError.single("is a directory, expected a log file", file=str(path)) from None
+    except OSError as exc:
+        raise InputFileError.single(f"cannot read: {exc.strerror}", file=str(path)) from None
+    if magic == _GZIP_MAGIC:
+        return io.TextIOWrapper(gzip.open(p, "rb"), encoding="utf-8", errors="replace")
+    return p.open("r", encoding="utf-8", errors="replace")
+
+
+def read_lines(path: str | Path) -> Iterator[tuple[int, str]]:
+    """Yield ``(line_number, line)`` with 1-based numbers, streaming.
+
+    Raises:
+        InputFileError: The file cannot be opened, or the gzip stream is corrupt.
+    """
+    with open_text(path) as fh:
+        try:
+            yield from enumerate(fh, start=1)
+        except (OSError, EOFError) as exc:  # truncated or corrupt gzip stream
+            raise InputFileError.single(
+                f"the compressed stream is corrupt or truncated ({exc})",
+                file=str(path),
+                hint="re-download or re-compress the file",
+            ) from None
+
+
+@dataclass
+class LineIssues:
+    """Skipped lines and repaired readings of one log, counted by reason.
+
+    Attributes:
+        skipped: Reason -> number of lines skipped for it.
+        first_line: Reason -> the first line number where it happened.
+        repaired: Reason -> number of individual readings marked invalid (e.g. NaN ranges).
+    """
+
+    skipped: Counter[str] = field(default_factory=Counter)
+    first_line: dict[str, int] = field(default_factory=dict)
+    repaired: Counter[str] = field(default_factory=Counter)
+
+    def skip(self, reason: str, line: int) -> None:
+        """Count one skipped line."""
+        self.skipped[reason] += 1
+        self.first_line.setdefault(reason, line)
+
+    def repair(self, reason: str, count: int, line: int) -> None:
+        """Count ``count`` readings of a line marked invalid."""
+        if count:
+            self.repaired[reason] += count
+            self.first_line.setdefault(reason, line)
+
+    @property
+    def total_skipped(self) -> int:
+        """Number of lines skipped for any reason."""
+        return sum(self.skipped.values())
+
+    def to_dict(self) -> dict[str, object]:
+        """A JSON-ready summary."""
+        return {
+            "skipped_lines": dict(self.skipped),
+            "repaired_readings": dict(self.repaired),
+            "first_line": dict(self.first_line),
+        }

@@ -1,0 +1,125 @@
+"""A robot log held in memory, whatever file format it came from, and its summary."""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from smartloc.io._text import LineIssues
+from smartloc.io.records import LaserScan, OdometryReading, TruePose
+
+__all__ = ["RobotLog", "read_log", "summarize_log"]
+
+
+@dataclass
+class RobotLog:
+    """The content of a laser log.
+
+    Attributes:
+        path: The file it was read from.
+        format: ``"carmen"`` or ``"cmu"``.
+        scans: Front laser scans in file order.
+        rear_scans: Rear laser scans (CARMEN ``RLASER``), if any.
+        odometry: Odometry readings in file order.
+        truth: Ground-truth poses (CARMEN ``TRUEPOS``), if any.
+        params: ``PARAM`` name -> value (strings as written).
+        message_counts: Message type -> number of lines read successfully.
+        issues: Skipped lines and repaired readings, by reason.
+    """
+
+    path: str
+    format: str
+    scans: list[LaserScan] = field(default_factory=list)
+    rear_scans: list[LaserScan] = field(default_factory=list)
+    odometry: list[OdometryReading] = field(default_factory=list)
+    truth: list[TruePose] = field(default_factory=list)
+    params: dict[str, str] = field(default_factory=dict)
+    message_counts: Counter[str] = field(default_factory=Counter)
+    issues: LineIssues = field(default_factory=LineIssues)
+
+    def odometry_track(self) -> np.ndarray:
+        """``(N, 3)`` odometry poses: the ODOM lines, or the scans' odometry when there are none."""
+        if self.odometry:
+            return np.array([o.pose for o in self.odometry], dtype=np.float64)
+        poses = [s.odometry for s in self.scans if s.odometry is not None]
+        return np.array(poses, dtype=np.float64).reshape(-1, 3)
+
+
+def read_log(path: str | Path, *, strict: bool = False) -> RobotLog:
+    """Read a CARMEN or CMU laser log, detecting the format from its content.
+
+    Args:
+        path: The log file (plain text or gzip).
+        strict: Raise on the first malformed line instead of skipping and counting it.
+
+    Returns:
+        The log.
+
+    Raises:
+        InputFileError: The file is missing, unreadable, of an unknown format, or (strict) has a
+            malformed line.
+    """
+    from smartloc.io.carmen import read_carmen
+    from smartloc.io.cmu import looks_like_cmu, read_cmu
+
+    if looks_like_cmu(path):
+        return read_cmu(path, strict=strict)
+    return read_carmen(path, strict=strict)
+
+
+def _rate(stamps: list[float]) -> float | None:
+    span = max(stamps) - min(stamps) if stamps else 0.0
+    return (len(stamps) - 1) / span if span > 0 else None
+
+
+def _track_length(poses: np.ndarray) -> float:
+    if len(poses) < 2:
+        return 0.0
+    return float(np.sum(np.hypot(np.diff(poses[:, 0]), np.diff(poses[:, 1]))))
+
+
+def summarize_log(log: RobotLog) -> dict[str, Any]:
+    """Summarise a log: message counts, laser geometry, duration, path length, skipped lines.
+
+    Returns:
+        A JSON-ready mapping (the output of ``smartloc log info --format json``).
+    """
+    stamps = [s.timestamp for s in log.scans] + [o.timestamp for o in log.odometry]
+    stamps += [t.timestamp for t in log.truth]
+    duration = (max(stamps) - min(stamps)) if stamps else 0.0
+    laser: dict[str, Any] | None = None
+    if log.scans:
+        beams = Counter(s.n_beams for s in log.scans)
+        first = log.scans[0]
+        all_ranges = np.concatenate([s.ranges for s in log.scans])
+        finite = all_ranges[np.isfinite(all_ranges)]
+        at_max = int(np.sum(finite >= first.max_range))
+        laser = {
+            "scans": len(log.scans),
+            "beams": dict(sorted(beams.items())),
+            "angle_min_deg": math.degrees(first.angle_min),
+            "angular_resolution_deg": math.degrees(first.angle_increment),
+            "field_of_view_deg": math.degrees(first.angle_increment * first.n_beams),
+            "max_range_m": first.max_range,
+            "max_reading_m": float(finite.max()) if finite.size else None,
+            "no_return_readings": at_max,
+            "scan_rate_hz": _rate([s.timestamp for s in log.scans]),
+        }
+    odo = log.odometry_track()
+    truth = np.array([t.pose for t in log.truth], dtype=np.float64).reshape(-1, 3)
+    return {
+        "file": log.path,
+        "format": log.format,
+        "messages": dict(sorted(log.message_counts.items())),
+        "laser": laser,
+        "duration_s": duration,
+        "odometry_path_length_m": _track_length(odo),
+        "truth_path_length_m": _track_length(truth) if len(truth) else None,
+        "params": dict(log.params),
+        **log.issues.to_dict(),
+    }
