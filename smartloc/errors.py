@@ -11,15 +11,19 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 __all__ = [
+    "AnalysisLimitError",
     "ConfigError",
     "Diagnostic",
     "EngineError",
     "InputFileError",
+    "InvalidMarkingError",
     "LivelockError",
     "NetFileError",
     "PluginError",
     "SmartlocError",
     "TransitionNotEnabledError",
+    "UnboundedNetError",
+    "UnknownNameError",
     "UserError",
 ]
 
@@ -155,6 +159,54 @@ class PluginError(UserError):
 
     The message names the plugin, the hook and the argument concerned.
     """
+
+
+class UnknownNameError(UserError, LookupError):
+    """A place, transition or event name the net does not have (the message has a did-you-mean)."""
+
+
+class InvalidMarkingError(UserError, ValueError):
+    """A marking given by the user is invalid (negative tokens, wrong length, over capacity)."""
+
+
+class AnalysisLimitError(UserError):
+    """An analysis outgrew a limit the user can raise (tableau rows, nodes, ...).
+
+    Attributes:
+        hint: Which option raises the limit or skips the analysis.
+    """
+
+    def __init__(self, message: str, *, hint: str = "") -> None:
+        self.hint = hint
+        super().__init__(message + (f" (hint: {hint})" if hint else ""))
+
+
+class UnboundedNetError(UserError):
+    """The net is unbounded, so its reachability graph is infinite.
+
+    Attributes:
+        witnesses: One ``(place, prefix, pump)`` per unbounded place: firing ``prefix`` (from
+            the initial marking) and then ``pump`` any number of times adds tokens to
+            ``place`` each round (transition ids).
+    """
+
+    def __init__(
+        self, witnesses: Sequence[tuple[str, Sequence[str], Sequence[str]]], net: str = ""
+    ) -> None:
+        self.witnesses: tuple[tuple[str, tuple[str, ...], tuple[str, ...]], ...] = tuple(
+            (p, tuple(pre), tuple(pump)) for p, pre, pump in witnesses
+        )
+        places = ", ".join(p for p, _, _ in self.witnesses)
+        lines = [
+            f"net {net + ' ' if net else ''}is unbounded (Karp-Miller coverability): places"
+            f" {places} can grow without limit, so the reachability graph is infinite;"
+            " add capacities or the missing consuming arcs"
+        ]
+        for p, pre, pump in self.witnesses:
+            lines.append(
+                f"  {p}: fire [{' '.join(pre)}] then repeat [{' '.join(pump)}]"
+            )
+        super().__init__("\n".join(lines))
 
 
 class EngineError(SmartlocError):

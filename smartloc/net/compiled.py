@@ -7,7 +7,7 @@ or transition of the file. Arrays are read-only so a compiled net can be shared 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
@@ -15,12 +15,15 @@ import numpy.typing as npt
 
 from smartloc.net.model import Net
 
-__all__ = ["UNBOUNDED", "CompiledNet", "compile_net"]
+__all__ = ["UNBOUNDED", "CompiledNet", "SparseArcs", "compile_net"]
 
 #: Capacity value meaning "no capacity limit".
 UNBOUNDED: int = np.iinfo(np.int64).max
 
 IntArray = npt.NDArray[np.int64]
+
+#: Sparse arcs of one transition: ``((place_index, value), ...)`` in place order.
+SparseArcs = tuple[tuple[int, int], ...]
 
 
 def _frozen(a: npt.ArrayLike) -> IntArray:
@@ -52,6 +55,14 @@ class CompiledNet:
         priority: ``(T,)`` priorities.
         immediate_order: Immediate transitions, highest priority first, then file order.
         by_event: Event -> its transitions, highest priority first, then file order.
+        need_arcs: Per transition, the places it needs tokens in, ``(place, max(pre, read))``
+            (fast path of the engine, derived from the arrays).
+        inhibit_arcs: Per transition, its inhibitor arcs ``(place, threshold)``.
+        change_arcs: Per transition, the places its firing changes ``(place, post - pre)``.
+        capacity_arcs: Per transition, ``(place, capacity - (post - pre))`` for each place with
+            a finite capacity that its firing increases: enabled only while ``M[p]`` is at most
+            that value.
+        immediate: Per transition, ``True`` when it has no event.
     """
 
     net: Net
@@ -71,6 +82,30 @@ class CompiledNet:
     priority: IntArray
     immediate_order: tuple[int, ...]
     by_event: Mapping[str, tuple[int, ...]]
+    need_arcs: tuple[SparseArcs, ...] = field(init=False, repr=False)
+    inhibit_arcs: tuple[SparseArcs, ...] = field(init=False, repr=False)
+    change_arcs: tuple[SparseArcs, ...] = field(init=False, repr=False)
+    capacity_arcs: tuple[SparseArcs, ...] = field(init=False, repr=False)
+    immediate: tuple[bool, ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        def sparse(rows: IntArray) -> tuple[SparseArcs, ...]:
+            return tuple(tuple((int(p), int(row[p])) for p in np.flatnonzero(row)) for row in rows)
+
+        capacity_arcs = []
+        for row in self.change:
+            capacity_arcs.append(
+                tuple(
+                    (int(p), int(self.capacity[p] - row[p]))
+                    for p in np.flatnonzero(row > 0)
+                    if self.capacity[p] != UNBOUNDED
+                )
+            )
+        object.__setattr__(self, "need_arcs", sparse(self.need))
+        object.__setattr__(self, "inhibit_arcs", sparse(self.inhibit))
+        object.__setattr__(self, "change_arcs", sparse(self.change))
+        object.__setattr__(self, "capacity_arcs", tuple(capacity_arcs))
+        object.__setattr__(self, "immediate", tuple(e is None for e in self.events))
 
     @property
     def n_places(self) -> int:
