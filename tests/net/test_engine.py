@@ -330,9 +330,7 @@ def test_fire_matches_the_array_definition_and_never_goes_negative(
 
 @settings(max_examples=100, deadline=None)
 @given(random_nets(), st.lists(st.sampled_from(["E", "F", "G"]), max_size=4))
-def test_cycles_end_stable_and_replay_exactly(
-    case: tuple[Any, Marking], events: list[str]
-) -> None:
+def test_cycles_end_stable_and_replay_exactly(case: tuple[Any, Marking], events: list[str]) -> None:
     cnet, _ = case
     try:
         m0 = start(cnet, bound=60).marking
