@@ -15,6 +15,7 @@ __all__ = [
     "ConfigError",
     "Diagnostic",
     "EngineError",
+    "FormulaError",
     "InputFileError",
     "InvalidMarkingError",
     "LivelockError",
@@ -152,6 +153,10 @@ class NetFileError(InputFileError):
 
 class ConfigError(InputFileError):
     """A robot configuration, world or scenario file is invalid."""
+
+
+class FormulaError(NetFileError):
+    """A property formula is malformed or names an unknown place, transition or event."""
 
 
 class PluginError(UserError):
