@@ -76,3 +76,37 @@ def _print_summary(s: dict[str, Any]) -> None:
     for reason, n in s["repaired_readings"].items():
         table.add_row("invalid readings", f"{n}: {reason}")
     console.print(table)
+
+
+@log.command("odometry")
+@click.argument("log_file", type=click.Path(path_type=Path))
+@click.option(
+    "-o", "--output", type=click.Path(path_type=Path), required=True, help="TUM file to write."
+)
+@click.option("--force", is_flag=True, help="Overwrite OUTPUT if it exists.")
+def odometry(log_file: Path, output: Path, force: bool) -> None:
+    """Write the odometry pose of every scan of LOG_FILE as a TUM trajectory.
+
+    Useful to evaluate raw odometry with ``smartloc eval``.
+
+    \b
+    Example:
+      smartloc log odometry ../shared/data/laser/intel-910-raw.clf.gz -o odometry.tum
+    """
+    from smartloc.errors import UserError
+    from smartloc.io.robot_log import read_log
+    from smartloc.io.tum import write_tum
+
+    if output.exists() and not force:
+        raise UserError(f"{output} exists; pass --force to overwrite it")
+    data = read_log(log_file)
+    scans = [s for s in data.scans if s.odometry is not None]
+    if not scans:
+        raise UserError(f"{log_file}: no scan carries an odometry pose")
+    write_tum(
+        output,
+        [s.timestamp for s in scans],
+        [s.odometry for s in scans],
+        comment=f"odometry of the scans of {log_file.name}",
+    )
+    out_console().print(f"wrote {len(scans)} poses to {output}")
