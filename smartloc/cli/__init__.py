@@ -18,6 +18,7 @@ COMMANDS: dict[str, str] = {
     "net": "smartloc.cli.net_cmds:net",
     "bench": "smartloc.cli.bench_cmds:bench",
     "log": "smartloc.cli.log_cmds:log",
+    "eval": "smartloc.cli.eval_cmds:eval_group",
 }
 
 

@@ -106,7 +106,7 @@ def odometry(log_file: Path, output: Path, force: bool) -> None:
     write_tum(
         output,
         [s.timestamp for s in scans],
-        [s.odometry for s in scans],
+        [s.odometry for s in scans if s.odometry is not None],
         comment=f"odometry of the scans of {log_file.name}",
     )
     out_console().print(f"wrote {len(scans)} poses to {output}")
