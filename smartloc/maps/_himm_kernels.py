@@ -24,11 +24,11 @@ def _walk(
     v1: float,
     cells: npt.NDArray[np.int64],
 ) -> int:
-    """Write the cells ``row * W + col`` (as (row, col) pairs) from start to end; return count."""
-    i = int(math.floor(u0))
-    j = int(math.floor(v0))
-    i_end = int(math.floor(u1))
-    j_end = int(math.floor(v1))
+    """Write the (row, col) cells of the segment from start to end into ``cells``; return count."""
+    i = math.floor(u0)
+    j = math.floor(v0)
+    i_end = math.floor(u1)
+    j_end = math.floor(v1)
     du = u1 - u0
     dv = v1 - v0
     step_i = 1 if du > 0 else -1
