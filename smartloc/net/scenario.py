@@ -225,7 +225,7 @@ class ScenarioResult:
 
     def failures(self) -> list[str]:
         """One line per unmet expectation, naming the cycle and its events."""
-        out = []
+        out: list[str] = []
         for c in self.cycles:
             where = (
                 "cycle 0 (start-up)"
@@ -392,7 +392,7 @@ def resolve_scenario_net(scenario: Scenario, scenario_path: str | Path) -> Path:
 
 def run_scenario(
     cnet: CompiledNet,
-    cycles: Sequence[ScenarioCycle] | Sequence[Sequence[str]],
+    cycles: Iterable[ScenarioCycle | Sequence[str]],
     *,
     name: str = "",
     expect_start: Mapping[str, int] | None = None,
