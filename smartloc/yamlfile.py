@@ -107,7 +107,7 @@ class LocatedYaml:
             The position of the path, or of its longest prefix present in the document when the
             path does not exist (a missing key points at the mapping that should hold it).
         """
-        full = tuple(path)
+        full = self._resolve(tuple(path))
         if at_key and full in self.keys:
             mark = self.keys[full]
             return mark.line, mark.column
@@ -121,6 +121,21 @@ class LocatedYaml:
                 mark = self.values[prefix]
                 return mark.line, mark.column
         return 1, 1
+
+    def _resolve(self, path: KeyPath) -> KeyPath:
+        """Replace a text component that meets a list by the index of the equal item.
+
+        Semantic checks name list items by value (``("transitions", 0, "in", "P7")`` for
+        ``in: [P2, P7]``); this turns that into ``("transitions", 0, "in", 1)``.
+        """
+        out: list[str | int] = []
+        cursor: Any = self.data
+        for part in path:
+            if isinstance(cursor, list) and isinstance(part, str) and part in cursor:
+                part = cursor.index(part)
+            out.append(part)
+            cursor = _child(cursor, part)[1]
+        return tuple(out)
 
     def located(self, diagnostic: Diagnostic, *, at_key: bool = False) -> Diagnostic:
         """The diagnostic with this document's file name, and line/column from its key path.
@@ -418,6 +433,15 @@ def _allowed_keys(model: type[BaseModel]) -> list[str]:
     return [info.alias or name for name, info in model.model_fields.items()]
 
 
+def _child(cursor: Any, part: str | int) -> tuple[bool, Any]:
+    """``(True, value)`` when ``part`` is a key or index of ``cursor``, else ``(False, None)``."""
+    if isinstance(cursor, Mapping) and part in cursor:
+        return True, cursor[part]
+    if isinstance(cursor, list) and isinstance(part, int) and 0 <= part < len(cursor):
+        return True, cursor[part]
+    return False, None
+
+
 def _data_path(data: Any, loc: Sequence[str | int], error_type: str) -> tuple[KeyPath, bool]:
     """Map a pydantic ``loc`` to a key path of the document.
 
@@ -429,11 +453,10 @@ def _data_path(data: Any, loc: Sequence[str | int], error_type: str) -> tuple[Ke
     cursor = data
     dropped = False
     for i, part in enumerate(loc):
-        in_mapping = isinstance(cursor, Mapping) and part in cursor
-        in_list = isinstance(cursor, list) and isinstance(part, int) and 0 <= part < len(cursor)
-        if in_mapping or in_list:
+        found, child = _child(cursor, part)
+        if found:
             path.append(part)
-            cursor = cursor[part]
+            cursor = child
         elif error_type == "missing" and i == len(loc) - 1 and isinstance(cursor, Mapping):
             path.append(part)
         else:
@@ -558,7 +581,7 @@ def validate_located(
     except ValidationError as exc:
         raise error_cls(validation_diagnostics(exc, doc, model_cls)) from None
     if checks is not None:
-        found = [doc.located(d) for d in checks(instance)]
+        found = [doc.located(d, at_key=True) for d in checks(instance)]
         if found:
             raise error_cls(found)
     return instance
@@ -581,7 +604,9 @@ def load_model(
         filename: The name shown in messages (defaults to the path).
         error_cls: The :class:`~smartloc.errors.InputFileError` subclass to raise.
         checks: Optional semantic checks on the validated instance; they return diagnostics
-            with key paths (and no line), which are located in the file like pydantic's.
+            with key paths (and no line), which are located in the file like pydantic's
+            (at the key that ends the path; a text component meeting a list names the list
+            item equal to it).
             Any diagnostic returned fails the load.
         context: Passed to pydantic validators as the validation context.
 

@@ -155,7 +155,7 @@ def test_semantic_checks_are_located() -> None:
 
     with pytest.raises(ConfigError) as info:
         load_model(Robot, "name: a\nspeed: 3\n", filename="c.yaml", checks=checks)
-    assert messages(info.value) == ["c.yaml:2:8: speed: too fast (hint: at most 1 m/s)"]
+    assert messages(info.value) == ["c.yaml:2:1: speed: too fast (hint: at most 1 m/s)"]
     assert load_model(Robot, "name: a\n", checks=checks).speed == 0.5
 
 

@@ -7,7 +7,10 @@ Petri-net library.
 from __future__ import annotations
 
 from smartloc.net.compiled import CompiledNet, compile_net
+from smartloc.net.io import load_net, save_net
 from smartloc.net.model import Net, Place, Property, Transition
+from smartloc.net.validate import check_net, ensure_valid
+from smartloc.net.yaml_io import dump_net_yaml, load_net_yaml, parse_net_yaml
 
 __all__ = [
     "CompiledNet",
@@ -15,5 +18,12 @@ __all__ = [
     "Place",
     "Property",
     "Transition",
+    "check_net",
     "compile_net",
+    "dump_net_yaml",
+    "ensure_valid",
+    "load_net",
+    "load_net_yaml",
+    "parse_net_yaml",
+    "save_net",
 ]

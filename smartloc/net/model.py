@@ -14,6 +14,7 @@ from collections.abc import Iterator
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic_core import PydanticCustomError
 
 __all__ = [
     "ARC_KINDS",
@@ -39,16 +40,35 @@ Weight = Annotated[int, Field(strict=True)]
 
 
 def _normalise_arcs(value: Any) -> Any:
-    """Turn ``[P1, P2]`` into ``{P1: 1, P2: 1}``; leave mappings for pydantic to check."""
+    """Turn ``[P1, P2]`` into ``{P1: 1, P2: 1}``; leave mappings for pydantic to check.
+
+    Errors carry a ``loc_suffix`` context entry (the list index) so file readers can point at
+    the offending item (see :mod:`smartloc.yamlfile`).
+    """
     if value is None:
         return {}
     if isinstance(value, list | tuple):
         out: dict[Any, int] = {}
-        for item in value:
-            if isinstance(item, str) and item in out:
-                raise ValueError(
-                    f"place {item!r} is listed twice; write a mapping with a weight instead,"
-                    f" e.g. {{{item}: 2}}"
+        for index, item in enumerate(value):
+            if not isinstance(item, str):
+                raise PydanticCustomError(
+                    "arc_place_type",
+                    "{message}",
+                    {
+                        "message": f"expected a place id (text), got {item!r}; write the id"
+                        " of a place, in quotes if it looks like a number",
+                        "loc_suffix": (index,),
+                    },
+                )
+            if item in out:
+                raise PydanticCustomError(
+                    "arc_place_repeated",
+                    "{message}",
+                    {
+                        "message": f"place {item!r} is listed twice; write a mapping with a"
+                        f" weight instead, e.g. {{{item}: 2}}",
+                        "loc_suffix": (index,),
+                    },
                 )
             out[item] = 1
         return out
@@ -80,7 +100,9 @@ class Place(_Model):
     @classmethod
     def _tokens_not_negative(cls, v: int) -> int:
         if v < 0:
-            raise ValueError(f"initial tokens must be 0 or more, got {v}")
+            raise ValueError(
+                f"initial tokens must be 0 or more, got {v}; write a whole number >= 0"
+            )
         return v
 
     @field_validator("capacity")
@@ -143,9 +165,14 @@ class Transition(_Model):
     def _weights_positive(cls, value: dict[str, int]) -> dict[str, int]:
         for place, weight in value.items():
             if weight < 1:
-                raise ValueError(
-                    f"arc weight for {place!r} must be at least 1, got {weight};"
-                    " remove the arc instead of giving it weight 0"
+                raise PydanticCustomError(
+                    "arc_weight",
+                    "{message}",
+                    {
+                        "message": f"arc weight for {place!r} must be at least 1, got"
+                        f" {weight}; remove the arc instead of giving it weight {weight}",
+                        "loc_suffix": (place,),
+                    },
                 )
         return value
 
@@ -212,6 +239,20 @@ class Net(_Model):
         " `P3: {motion: random}`.",
     )
     properties: tuple[Property, ...] = Field(default=(), description="Properties to verify.")
+
+    @field_validator("format", mode="before")
+    @classmethod
+    def _known_format(cls, value: Any) -> Any:
+        if isinstance(value, bool) or value != 1:
+            raise PydanticCustomError(
+                "format_version",
+                "{message}",
+                {
+                    "message": f"unsupported net file format {value!r}; this version of"
+                    " smartloc reads `format: 1`"
+                },
+            )
+        return value
 
     @property
     def place_ids(self) -> tuple[str, ...]:

@@ -1,0 +1,94 @@
+"""Read and write net files by suffix: ``.yaml``/``.yml`` (YAML) and ``.pnml``/``.xml`` (PNML).
+
+Every net read here is checked by :func:`smartloc.net.validate.check_net`, whatever its format,
+so a PNML file gets the same semantic errors as a YAML one.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from smartloc.errors import NetFileError
+from smartloc.net.model import Net
+from smartloc.net.validate import ensure_valid
+from smartloc.net.yaml_io import dump_net_yaml, load_net_yaml
+
+__all__ = ["NET_SUFFIXES", "load_net", "save_net"]
+
+#: File suffixes read and written, and their format.
+NET_SUFFIXES: dict[str, str] = {".yaml": "yaml", ".yml": "yaml", ".pnml": "pnml", ".xml": "pnml"}
+
+
+def _format_of(path: Path) -> str:
+    fmt = NET_SUFFIXES.get(path.suffix.lower())
+    if fmt is None:
+        raise NetFileError.single(
+            f"unknown net file type {path.suffix or '(no suffix)'!r}",
+            file=str(path),
+            hint="name the file *.yaml or *.yml for YAML, *.pnml or *.xml for PNML",
+        )
+    return fmt
+
+
+def load_net(path: str | Path, *, closure_checks: bool = True) -> Net:
+    """Read a net file, choosing the format by suffix, and check it.
+
+    Args:
+        path: A ``.yaml``/``.yml`` or ``.pnml``/``.xml`` file.
+        closure_checks: See :func:`smartloc.net.validate.check_net`; turn off to read plain
+            P/T nets from other tools whose unlabelled transitions are not meant as immediate.
+
+    Returns:
+        The valid net; its name defaults to the file stem.
+
+    Raises:
+        NetFileError: Unknown suffix, missing or unreadable file, or an invalid net (every
+            problem, located).
+    """
+    path = Path(path)
+    fmt = _format_of(path)
+    if not path.is_file():
+        raise NetFileError.single(
+            "file not found" if not path.exists() else "is not a file",
+            file=str(path),
+            hint="check the path and the current folder",
+        )
+    if fmt == "yaml":
+        return load_net_yaml(path, closure_checks=closure_checks)
+    from smartloc.net.pnml import load_pnml
+
+    net = load_pnml(path)
+    if not net.name:
+        net = net.model_copy(update={"name": path.stem})
+    return ensure_valid(net, str(path), closure_checks=closure_checks)
+
+
+def save_net(net: Net, path: str | Path) -> Path:
+    """Write a net to a file, choosing the format by suffix.
+
+    Args:
+        net: The net.
+        path: A ``.yaml``/``.yml`` or ``.pnml``/``.xml`` file; its folder must exist.
+
+    Returns:
+        The path written.
+
+    Raises:
+        NetFileError: Unknown suffix, or the file cannot be written.
+    """
+    path = Path(path)
+    if _format_of(path) == "yaml":
+        text = dump_net_yaml(net)
+    else:
+        from smartloc.net.pnml.writer import dump_pnml
+
+        text = dump_pnml(net)
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise NetFileError.single(
+            f"cannot write the file: {exc.strerror}",
+            file=str(path),
+            hint="check that the folder exists and is writable",
+        ) from None
+    return path

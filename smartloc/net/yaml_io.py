@@ -1,0 +1,295 @@
+"""Net files in YAML: read with every problem located, write readable files.
+
+Reading reports **every** problem at once: YAML syntax, duplicate keys, pydantic errors (types,
+unknown keys with a did-you-mean, missing keys) and the semantic checks of
+:func:`smartloc.net.validate.check_net`, each with file, line, column, key path and a hint.
+When some elements are invalid, the semantic checks still run on the valid ones (ignoring arcs
+to places that exist but are themselves invalid), so one pass shows the whole picture.
+
+Writing keeps file order, writes weight-1 arcs as lists (``in: [P2]``) and others as mappings
+(``in: {P2: 2}``), leaves out default values and starts with a ``yaml-language-server`` header
+pointing at the JSON Schema, so editors autocomplete and check the file.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import TypeAdapter, ValidationError
+
+from smartloc.errors import Diagnostic, NetFileError
+from smartloc.net.model import ARC_KINDS, ActionValue, Net, Place, Property, Transition
+from smartloc.net.validate import check_net
+from smartloc.yamlfile import LocatedYaml, load_yaml, validation_diagnostics
+
+__all__ = ["SCHEMA_URL", "dump_net_yaml", "load_net_yaml", "parse_net_yaml"]
+
+#: Where the header of written files points the editor for the JSON Schema: the committed
+#: ``docs/net.schema.json``, relative to a net in the checkout's ``nets/`` folder.
+SCHEMA_URL = "../docs/net.schema.json"
+
+_TOP_LEVEL_HINT = (
+    "a net file is a mapping starting with `format: 1`, then `places:` and `transitions:`"
+)
+
+_ACTIONS = TypeAdapter(dict[str, dict[str, ActionValue]])
+
+
+# --------------------------------------------------------------------------- reading
+
+
+_ARC_KEYS = frozenset(key for _, key in ARC_KINDS)
+
+
+def _valid_items(
+    raw: Any, model: type[Place] | type[Transition] | type[Property]
+) -> tuple[list[Any], list[int], set[int], set[str]]:
+    """Validate the items of a raw list one by one, repairing those that fail.
+
+    An item that fails is retried without the keys its errors point at (its ``id`` is never
+    dropped); when that works it is *repaired* and kept, so for instance its arcs can still be
+    checked against the places.
+
+    Returns:
+        The valid or repaired items, their indices in the raw list, the indices of the repaired
+        ones, and the ids of the items that could not be used at all.
+    """
+    items: list[Any] = []
+    indices: list[int] = []
+    repaired: set[int] = set()
+    bad_ids: set[str] = set()
+    if not isinstance(raw, list):
+        return items, indices, repaired, bad_ids
+    for i, item in enumerate(raw):
+        try:
+            items.append(model.model_validate(item))
+            indices.append(i)
+            continue
+        except ValidationError as exc:
+            wrong = {e["loc"][0] for e in exc.errors() if e["loc"]}
+        if isinstance(item, Mapping) and "id" not in wrong and "name" not in wrong:
+            try:
+                items.append(
+                    model.model_validate({k: v for k, v in item.items() if k not in wrong})
+                )
+                indices.append(i)
+                repaired.add(i)
+                continue
+            except ValidationError:
+                pass
+        if isinstance(item, Mapping) and isinstance(item.get("id"), str):
+            bad_ids.add(item["id"])
+    return items, indices, repaired, bad_ids
+
+
+def _partial_checks(data: Mapping[str, Any], *, closure_checks: bool) -> list[Diagnostic]:
+    """Semantic checks on the elements that are valid alone (when the whole net is not).
+
+    On repaired elements only the checks that do not depend on what was dropped are kept:
+    the id checks of places, and the arcs of transitions.
+    """
+    places, place_idx, place_fixed, bad_places = _valid_items(data.get("places"), Place)
+    transitions, tr_idx, tr_fixed, _ = _valid_items(data.get("transitions"), Transition)
+    props, prop_idx, _, _ = _valid_items(data.get("properties"), Property)
+    try:
+        actions = _ACTIONS.validate_python(data.get("actions") or {})
+    except ValidationError:
+        actions = {}
+    net = Net(
+        format=1,
+        places=tuple(places),
+        transitions=tuple(transitions),
+        actions=actions,
+        properties=tuple(props),
+    )
+    remap = {"places": place_idx, "transitions": tr_idx, "properties": prop_idx}
+    raw_places = data.get("places")
+    out: list[Diagnostic] = []
+    for d in check_net(net, closure_checks=closure_checks):
+        path = list(d.path)
+        if path == ["places"] and raw_places:
+            continue  # places exist, they are just invalid (reported already)
+        if "unknown place" in d.message and path and path[-1] in bad_places:
+            continue  # the place exists but is invalid (reported already)
+        if len(path) >= 2 and isinstance(path[1], int) and str(path[0]) in remap:
+            path[1] = remap[str(path[0])][path[1]]
+            if path[0] == "places" and path[1] in place_fixed and path[2:] != ["id"]:
+                continue
+            arc_check = len(path) >= 4 and path[2] in _ARC_KEYS
+            if path[0] == "transitions" and path[1] in tr_fixed and not arc_check:
+                continue
+        out.append(Diagnostic(message=d.message, path=tuple(path), hint=d.hint, element=d.element))
+    return out
+
+
+def _sorted_unique(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
+    seen: set[tuple[Any, ...]] = set()
+    unique: list[Diagnostic] = []
+    for d in diagnostics:
+        key = (d.line, d.column, d.message)
+        if key not in seen:
+            seen.add(key)
+            unique.append(d)
+    return sorted(unique, key=lambda d: (d.line or 0, d.column or 0))
+
+
+def _net_from_document(doc: LocatedYaml, *, closure_checks: bool) -> Net:
+    try:
+        net = Net.model_validate(doc.data)
+    except ValidationError as exc:
+        found = validation_diagnostics(exc, doc, Net)
+        found += [
+            doc.located(d, at_key=True)
+            for d in _partial_checks(doc.data, closure_checks=closure_checks)
+        ]
+        raise NetFileError(_sorted_unique(found)) from None
+    problems = [doc.located(d, at_key=True) for d in check_net(net, closure_checks=closure_checks)]
+    if problems:
+        raise NetFileError(_sorted_unique(problems))
+    return net
+
+
+def parse_net_yaml(text: str, filename: str | None = None, *, closure_checks: bool = True) -> Net:
+    """Parse and check a net from YAML text.
+
+    Args:
+        text: The YAML text.
+        filename: The name used in messages (``None``: ``<input>``).
+        closure_checks: See :func:`smartloc.net.validate.check_net`.
+
+    Returns:
+        The valid net (its ``name`` is what the file says, ``""`` when absent).
+
+    Raises:
+        NetFileError: Holding every problem found, each located, sorted by position.
+    """
+    doc = load_yaml(text, filename=filename, error_cls=NetFileError, top_level_hint=_TOP_LEVEL_HINT)
+    return _net_from_document(doc, closure_checks=closure_checks)
+
+
+def load_net_yaml(path: str | Path, *, closure_checks: bool = True) -> Net:
+    """Read and check a YAML net file; the name defaults to the file stem.
+
+    Args:
+        path: The file.
+        closure_checks: See :func:`smartloc.net.validate.check_net`.
+
+    Raises:
+        NetFileError: The file is missing, unreadable or invalid (every problem, located).
+    """
+    path = Path(path)
+    doc = load_yaml(
+        path, filename=str(path), error_cls=NetFileError, top_level_hint=_TOP_LEVEL_HINT
+    )
+    net = _net_from_document(doc, closure_checks=closure_checks)
+    if not net.name:
+        net = net.model_copy(update={"name": path.stem})
+    return net
+
+
+# --------------------------------------------------------------------------- writing
+
+
+def _scalar(value: Any) -> str:
+    """One scalar on one line: plain when possible, double-quoted with escapes otherwise."""
+    text = yaml.safe_dump(value, default_flow_style=True, width=math.inf, allow_unicode=True)
+    text = text.removesuffix("\n").removesuffix("\n...").rstrip("\n")
+    if "\n" in text:
+        text = yaml.safe_dump(value, default_style='"', width=math.inf, allow_unicode=True)
+        text = text.rstrip("\n")
+    return text
+
+
+def _flow(value: Mapping[str, Any] | Sequence[Any]) -> str | None:
+    """A flow collection on one line, or ``None`` when it cannot be written on one line."""
+    text = yaml.safe_dump(
+        value, default_flow_style=True, width=math.inf, sort_keys=False, allow_unicode=True
+    ).rstrip("\n")
+    return None if "\n" in text else text
+
+
+def _block(value: Mapping[str, Any], indent: str) -> list[str]:
+    text = yaml.safe_dump(
+        value, default_flow_style=False, width=math.inf, sort_keys=False, allow_unicode=True
+    )
+    return [indent + line for line in text.rstrip("\n").split("\n")]
+
+
+def _arcs(arcs: Mapping[str, int]) -> str:
+    flow = _flow(list(arcs)) if all(w == 1 for w in arcs.values()) else _flow(dict(arcs))
+    if flow is None:  # pragma: no cover - place ids contain no line breaks (check_net)
+        raise ValueError("arc place ids must fit on one line")
+    return flow
+
+
+def _item(lines: list[str], fields: Sequence[tuple[str, str]]) -> None:
+    for n, (key, text) in enumerate(fields):
+        lines.append(("  - " if n == 0 else "    ") + f"{key}: {text}")
+
+
+def dump_net_yaml(net: Net, *, schema: str | None = SCHEMA_URL) -> str:
+    """Write a net as readable YAML that :func:`parse_net_yaml` reads back to an equal net.
+
+    Args:
+        net: The net.
+        schema: The JSON Schema URL of the editor header, or ``None`` for no header.
+
+    Returns:
+        The YAML text.
+    """
+    lines: list[str] = []
+    if schema:
+        lines.append(f"# yaml-language-server: $schema={schema}")
+    lines.append("format: 1")
+    if net.name:
+        lines.append(f"name: {_scalar(net.name)}")
+    if net.description:
+        lines.append(f"description: {_scalar(net.description)}")
+    lines.append("places:" if net.places else "places: []")
+    for p in net.places:
+        fields = [("id", _scalar(p.id))]
+        if p.label:
+            fields.append(("label", _scalar(p.label)))
+        if p.tokens:
+            fields.append(("tokens", str(p.tokens)))
+        if p.capacity is not None:
+            fields.append(("capacity", str(p.capacity)))
+        _item(lines, fields)
+    lines.append("transitions:" if net.transitions else "transitions: []")
+    for t in net.transitions:
+        fields = [("id", _scalar(t.id))]
+        if t.label:
+            fields.append(("label", _scalar(t.label)))
+        if t.event is not None:
+            fields.append(("event", _scalar(t.event)))
+        if t.priority:
+            fields.append(("priority", str(t.priority)))
+        for attr, key in ARC_KINDS:
+            arcs: Mapping[str, int] = getattr(t, attr)
+            if arcs:
+                fields.append((key, _arcs(arcs)))
+        _item(lines, fields)
+    if net.actions:
+        lines.append("actions:")
+        for place, acts in net.actions.items():
+            flow = _flow(acts)
+            if flow is not None:
+                lines.append(f"  {_scalar(place)}: {flow}")
+            else:
+                lines.extend(_block({place: acts}, "  "))
+    if net.properties:
+        lines.append("properties:")
+        for prop in net.properties:
+            fields = [("name", _scalar(prop.name)), ("formula", _scalar(prop.formula))]
+            if prop.graph != "behaviour":
+                fields.append(("graph", prop.graph))
+            if not prop.expected:
+                fields.append(("expected", "false"))
+            if prop.description:
+                fields.append(("description", _scalar(prop.description)))
+            _item(lines, fields)
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,195 @@
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from smartloc.errors import NetFileError
+from smartloc.net.model import Net
+from smartloc.net.validate import check_net, ensure_valid
+
+
+def net(**fields: Any) -> Net:
+    data: dict[str, Any] = {"format": 1, "places": [{"id": "P1", "tokens": 1}, {"id": "P2"}]}
+    data.update(fields)
+    return Net.model_validate(data)
+
+
+def found(n: Net, **kw: Any) -> list[tuple[str, str]]:
+    return [(d.dotted_path, d.message) for d in check_net(n, **kw)]
+
+
+def test_valid_net_has_no_problems() -> None:
+    n = net(
+        transitions=[
+            {"id": "t1", "event": "Go", "in": ["P1"], "out": ["P2"]},
+            {"id": "t2", "in": ["P2"], "out": ["P1"], "read": {"P2": 2}},
+        ],
+        actions={"P1": {"motion": "random"}},
+        properties=[{"name": "safe", "formula": "safe"}],
+    )
+    assert check_net(n) == []
+    assert ensure_valid(n) is n
+
+
+def test_duplicate_ids_and_shared_namespace() -> None:
+    n = net(
+        places=[{"id": "P1"}, {"id": "P1"}, {"id": "t1"}],
+        transitions=[
+            {"id": "t1", "event": "A", "in": ["P1"]},
+            {"id": "t1", "event": "B", "in": ["P1"]},
+        ],
+    )
+    assert found(n) == [
+        ("places[1].id", "duplicate place id 'P1' (also places[0])"),
+        ("transitions[0].id", "id 't1' is used by both a place (places[2]) and this transition"),
+        ("transitions[1].id", "duplicate transition id 't1' (also transitions[0])"),
+        ("transitions[1].id", "id 't1' is used by both a place (places[2]) and this transition"),
+    ]
+
+
+def test_unknown_places_with_did_you_mean() -> None:
+    n = net(
+        transitions=[{"id": "t1", "event": "A", "in": ["P1"], "inhibit": ["PP2"]}],
+        actions={"Q9": {"say": "hi"}},
+    )
+    diags = check_net(n)
+    assert [(d.dotted_path, d.message, d.hint, d.element) for d in diags] == [
+        ("actions.Q9", "action on unknown place 'Q9'", "known places: P1, P2", "Q9"),
+        (
+            "transitions[0].inhibit.PP2",
+            "inhibit arc to unknown place 'PP2'",
+            "did you mean 'P2'?",
+            "t1",
+        ),
+    ]
+
+
+def test_capacity_below_initial_tokens() -> None:
+    n = net(places=[{"id": "P1", "tokens": 3, "capacity": 2}])
+    assert found(n) == [
+        ("places[0].capacity", "place 'P1' starts with 3 tokens but its capacity is 2")
+    ]
+
+
+def test_event_transition_without_arcs() -> None:
+    n = net(transitions=[{"id": "t3", "event": "Obstacles"}])
+    assert found(n) == [
+        ("transitions[0].id", "event transition 't3' has no arcs, so its event does nothing")
+    ]
+
+
+def test_event_transition_with_outputs_only_is_fine() -> None:
+    assert check_net(net(transitions=[{"id": "t3", "event": "Obstacles", "out": ["P2"]}])) == []
+
+
+@pytest.mark.parametrize(
+    "transition",
+    [
+        {"id": "t"},
+        {"id": "t", "out": ["P1"]},
+    ],
+)
+def test_immediate_always_enabled(transition: dict[str, Any]) -> None:
+    (d,) = check_net(net(transitions=[transition]))
+    assert "always enabled" in d.message
+    assert check_net(net(transitions=[transition]), closure_checks=False) == []
+
+
+def test_immediate_source_stopped_by_capacity_is_fine() -> None:
+    n = net(places=[{"id": "P1", "capacity": 1}], transitions=[{"id": "t", "out": ["P1"]}])
+    assert check_net(n) == []
+
+
+@pytest.mark.parametrize(
+    "transition",
+    [
+        {"id": "t", "in": ["P1"], "out": ["P1"]},
+        {"id": "t", "read": ["P1"]},
+        {"id": "t", "inhibit": ["P2"], "in": {"P1": 2}, "out": {"P1": 2}},
+    ],
+)
+def test_immediate_without_effect(transition: dict[str, Any]) -> None:
+    (d,) = check_net(net(transitions=[transition]))
+    assert "leaves the marking unchanged" in d.message
+
+
+def test_self_loop_event_transition_is_fine() -> None:
+    assert (
+        check_net(net(transitions=[{"id": "t", "event": "E", "in": ["P1"], "out": ["P1"]}])) == []
+    )
+
+
+def test_read_and_input_same_place() -> None:
+    redundant = net(transitions=[{"id": "t", "event": "E", "in": {"P1": 2}, "read": {"P1": 2}}])
+    assert found(redundant) == [
+        (
+            "transitions[0].read.P1",
+            "read arc to 'P1' is redundant: the input arc already needs 2 tokens there",
+        )
+    ]
+    more = net(transitions=[{"id": "t", "event": "E", "in": {"P1": 1}, "read": {"P1": 2}}])
+    assert check_net(more) == []
+
+
+def test_inhibitor_that_blocks_what_is_needed() -> None:
+    n = net(transitions=[{"id": "t", "event": "E", "in": ["P1"], "inhibit": {"P1": 1}}])
+    assert found(n) == [
+        (
+            "transitions[0].inhibit.P1",
+            "transition 't' can never fire: it needs 1 token in 'P1' but its inhibitor arc"
+            " allows only fewer than 1",
+        )
+    ]
+    ok = net(transitions=[{"id": "t", "event": "E", "in": ["P1"], "inhibit": {"P1": 2}}])
+    assert check_net(ok) == []
+
+
+def test_output_above_capacity() -> None:
+    n = net(
+        places=[{"id": "P1"}, {"id": "P2", "capacity": 1}],
+        transitions=[{"id": "t", "event": "E", "in": ["P1"], "out": {"P2": 2}}],
+    )
+    assert found(n) == [
+        (
+            "transitions[0].out.P2",
+            "transition 't' can never fire: it puts 2 tokens into 'P2' whose capacity is 1",
+        )
+    ]
+
+
+def test_duplicate_property_and_whitespace_ids() -> None:
+    n = net(
+        places=[{"id": "P 1"}],
+        transitions=[{"id": "t 1", "event": "Loc Succ", "in": ["P 1"]}],
+        properties=[{"name": "a", "formula": "safe"}, {"name": "a", "formula": "deadlock_free"}],
+    )
+    assert [d.dotted_path for d in check_net(n)] == [
+        "places[0].id",
+        "transitions[0].id",
+        "transitions[0].event",
+        "properties[1].name",
+    ]
+
+
+def test_no_places() -> None:
+    assert found(Net(format=1)) == [("places", "the net has no places")]
+
+
+def test_ensure_valid_raises_with_file() -> None:
+    n = net(transitions=[{"id": "t", "event": "E", "in": ["P3"]}])
+    with pytest.raises(NetFileError) as info:
+        ensure_valid(n, "x.pnml")
+    assert info.value.diagnostics[0].file == "x.pnml"
+    assert info.value.diagnostics[0].element == "t"
+
+
+def test_python_built_net_is_checked() -> None:
+    from smartloc.net.model import Place, Transition
+
+    n = Net(
+        format=1,
+        places=(Place(id="P1"),),
+        transitions=(Transition(id="t", event="E", inputs={"P9": 1}),),
+    )
+    assert [d.message for d in check_net(n)] == ["in arc to unknown place 'P9'"]
