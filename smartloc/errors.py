@@ -20,6 +20,7 @@ __all__ = [
     "InvalidMarkingError",
     "LivelockError",
     "NetFileError",
+    "OutputFileError",
     "PluginError",
     "SmartlocError",
     "TransitionNotEnabledError",
@@ -163,6 +164,13 @@ class PluginError(UserError):
     """A plugin is broken: bad hook implementation, bad options model, missing provider.
 
     The message names the plugin, the hook and the argument concerned.
+    """
+
+
+class OutputFileError(UserError):
+    """An output file was not written: it exists (and overwriting was not asked) or is unwritable.
+
+    Nothing already on disk is changed when this is raised.
     """
 
 

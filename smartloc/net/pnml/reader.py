@@ -29,6 +29,7 @@ from smartloc.net.model import ActionValue, Net, Place, Transition
 from smartloc.net.pnml import extensions as ext
 from smartloc.net.pnml.labels import label_text, read_count
 from smartloc.net.pnml.xmltree import XmlNode, parse_xml
+from smartloc.net.validate import check_net
 
 __all__ = [
     "PNML_NAMESPACE",
@@ -308,12 +309,54 @@ class _Reader:
         return "normal"
 
 
+_YAML_KEY = {"inputs": "in", "outputs": "out", "read": "read", "inhibit": "inhibit"}
+
+
+def _located(
+    diag: Diagnostic,
+    net: Net,
+    positions: Mapping[str, tuple[int, int]],
+    arc_positions: Mapping[tuple[str, str, str], tuple[int, int]],
+    net_xml: XmlNode,
+    filename: str,
+) -> Diagnostic:
+    """A semantic diagnostic (YAML key path) moved to the PNML element it is about."""
+    path = diag.path
+    where: tuple[int, int] | None = None
+    if len(path) >= 2 and path[0] in ("places", "transitions") and isinstance(path[1], int):
+        items = net.places if path[0] == "places" else net.transitions
+        if path[1] < len(items):
+            element_id = items[path[1]].id
+            if path[0] == "transitions" and len(path) >= 4:
+                where = arc_positions.get((element_id, str(path[2]), str(path[3])))
+            where = where or positions.get(element_id)
+    elif len(path) >= 2 and path[0] == "actions":
+        where = positions.get(str(path[1]))
+    elif diag.element is not None and path[:1] != ("properties",):
+        where = positions.get(diag.element)
+    line, column = where if where is not None else (net_xml.line, net_xml.column)
+    return Diagnostic(
+        diag.message,
+        file=filename,
+        line=line,
+        column=column,
+        path=(),
+        hint=diag.hint,
+        element=diag.element,
+    )
+
+
 def _net_name(net: XmlNode) -> str:
     return label_text(net) or net.attrib.get("id", "")
 
 
 def parse_pnml(
-    data: bytes, filename: str = "<input>", *, net_id: str | None = None
+    data: bytes,
+    filename: str = "<input>",
+    *,
+    net_id: str | None = None,
+    check: bool = True,
+    closure_checks: bool = True,
 ) -> PnmlDocument:
     """Read a PNML place/transition net from bytes.
 
@@ -321,6 +364,11 @@ def parse_pnml(
         data: The file content.
         filename: The name shown in messages.
         net_id: Which ``<net>`` to read when the file holds several.
+        check: Run the semantic checks of :func:`smartloc.net.validate.check_net` and report
+            their problems located at the element (line, column, id) in the file.
+        closure_checks: Passed to :func:`~smartloc.net.validate.check_net`: turn off to read a
+            plain P/T net from another tool whose unlabelled transitions are not meant as
+            immediate.
 
     Returns:
         The net, the dialect read and the warnings.
@@ -358,6 +406,7 @@ def parse_pnml(
         reader.errors.extend(problems)
 
     positions: dict[str, tuple[int, int]] = {}
+    arc_positions: dict[tuple[str, str, str], tuple[int, int]] = {}
     places: list[Place] = []
     transitions_xml: list[tuple[str, XmlNode]] = []
     actions: dict[str, dict[str, ActionValue]] = {}
@@ -383,7 +432,7 @@ def parse_pnml(
         arcs[tid]["read"].update(parsed.read)
         arcs[tid]["inhibit"].update(parsed.inhibit)
     for arc in collected.arcs:
-        _read_arc(reader, arc, collected.nodes, arcs, positions)
+        _read_arc(reader, arc, collected.nodes, arcs, positions, arc_positions)
 
     for tool, count in sorted(collected.foreign_tools.items()):
         reader.warn(
@@ -428,6 +477,13 @@ def parse_pnml(
     except ValidationError as exc:  # pragma: no cover - values are checked above
         reader.error(net_xml, f"the net is invalid: {exc}")
         raise reader.fail() from None
+    if check:
+        problems = check_net(net, closure_checks=closure_checks)
+        if problems:
+            reader.errors.extend(
+                _located(d, net, positions, arc_positions, net_xml, filename) for d in problems
+            )
+            raise reader.fail()
     return PnmlDocument(
         net=net,
         dialect=dialect,
@@ -489,6 +545,7 @@ def _read_arc(
     nodes: Mapping[str, _Node],
     arcs: dict[str, dict[str, dict[str, int]]],
     positions: dict[str, tuple[int, int]],
+    arc_positions: dict[tuple[str, str, str], tuple[int, int]],
 ) -> None:
     arc_id = arc.attrib["id"].strip()
     positions[arc_id] = (arc.line, arc.column)
@@ -553,6 +610,7 @@ def _read_arc(
             )
             return
     table = arcs[transition][attr]
+    arc_positions.setdefault((transition, _YAML_KEY[attr], place), (arc.line, arc.column))
     if place in table:
         if attr in ("read", "inhibit"):
             reader.error(
@@ -574,12 +632,15 @@ def _read_arc(
         table[place] = weight
 
 
-def read_pnml(path: str | Path, *, net_id: str | None = None) -> PnmlDocument:
-    """Read a PNML file into a :class:`PnmlDocument` (net, dialect, warnings).
+def read_pnml(
+    path: str | Path, *, net_id: str | None = None, closure_checks: bool = True
+) -> PnmlDocument:
+    """Read and check a PNML file into a :class:`PnmlDocument` (net, dialect, warnings).
 
     Args:
         path: The file.
         net_id: Which ``<net>`` to read when the file holds several.
+        closure_checks: See :func:`parse_pnml`.
 
     Raises:
         NetFileError: The file is missing, unreadable, refused or invalid.
@@ -591,15 +652,16 @@ def read_pnml(path: str | Path, *, net_id: str | None = None) -> PnmlDocument:
         raise NetFileError.single("no such file", file=str(path), hint="check the path") from None
     except OSError as exc:
         raise NetFileError.single(f"cannot read the file: {exc.strerror}", file=str(path)) from None
-    return parse_pnml(data, str(path), net_id=net_id)
+    return parse_pnml(data, str(path), net_id=net_id, closure_checks=closure_checks)
 
 
-def load_pnml(path: str | Path, *, net_id: str | None = None) -> Net:
-    """Read a PNML file into a :class:`~smartloc.net.model.Net`.
+def load_pnml(path: str | Path, *, net_id: str | None = None, closure_checks: bool = True) -> Net:
+    """Read and check a PNML file into a :class:`~smartloc.net.model.Net`.
 
     Args:
         path: The file (``.pnml`` or ``.xml``), in the standard grammar, PIPE or Jarp dialect.
         net_id: Which ``<net>`` to read when the file holds several.
+        closure_checks: See :func:`parse_pnml`.
 
     Returns:
         The net.
@@ -607,4 +669,4 @@ def load_pnml(path: str | Path, *, net_id: str | None = None) -> Net:
     Raises:
         NetFileError: The file is missing, refused or invalid (every problem, located).
     """
-    return read_pnml(path, net_id=net_id).net
+    return read_pnml(path, net_id=net_id, closure_checks=closure_checks).net
