@@ -19,6 +19,7 @@ __all__ = [
     "InputFileError",
     "InvalidMarkingError",
     "LivelockError",
+    "MapFileError",
     "NetFileError",
     "OutputFileError",
     "PluginError",
@@ -154,6 +155,10 @@ class NetFileError(InputFileError):
 
 class ConfigError(InputFileError):
     """A robot configuration, world or scenario file is invalid."""
+
+
+class MapFileError(InputFileError):
+    """A map file (ROS map YAML and its image, wean.dat, a map image) is invalid."""
 
 
 class FormulaError(NetFileError):
