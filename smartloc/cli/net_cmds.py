@@ -9,7 +9,9 @@ from smartloc.cli._common import LazyGroup
 __all__ = ["net"]
 
 #: Subcommands of ``smartloc net``: name -> "module:attribute".
-NET_COMMANDS: dict[str, str] = {}
+NET_COMMANDS: dict[str, str] = {
+    "convert": "smartloc.cli.net_convert:convert",
+}
 
 
 @click.group(cls=LazyGroup, lazy_commands=NET_COMMANDS)

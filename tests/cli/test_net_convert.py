@@ -1,0 +1,97 @@
+"""``smartloc net convert``: YAML <-> PNML by suffix, dialect report, no silent overwrite."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from click.testing import CliRunner
+
+from smartloc.cli import main
+from smartloc.net.pnml import load_pnml
+from smartloc.net.yaml_io import load_net_yaml
+from tests.conftest import REPO, shared_file
+
+SHIPPED = REPO / "nets" / "smart_localization.yaml"
+
+
+def _run(*args: str) -> tuple[int, str, str]:
+    result = CliRunner().invoke(main, ["net", "convert", *args])
+    return result.exit_code, result.stdout, result.stderr
+
+
+def test_yaml_to_pnml_and_back_gives_the_same_net(tmp_path: Path) -> None:
+    pnml = tmp_path / "sl.pnml"
+    code, out, _ = _run(str(SHIPPED), str(pnml))
+    assert code == 0, out
+    assert f"wrote {pnml}" in out
+    assert load_pnml(pnml) == load_net_yaml(SHIPPED)
+    back = tmp_path / "sl.yaml"
+    code, out, _ = _run(str(pnml), str(back))
+    assert code == 0, out
+    assert "dialect pnml-ptnet" in out
+    assert load_net_yaml(back) == load_net_yaml(SHIPPED)
+
+
+def test_existing_output_is_not_overwritten_without_force(tmp_path: Path) -> None:
+    target = tmp_path / "out.pnml"
+    target.write_text("precious", encoding="utf-8")
+    code, out, err = _run(str(SHIPPED), str(target))
+    assert code == 2
+    assert "--force" in out + err
+    assert target.read_text(encoding="utf-8") == "precious"
+    code, out, _ = _run(str(SHIPPED), str(target), "--force")
+    assert code == 0, out
+    assert load_pnml(target).name == "smart_localization"
+
+
+def test_pipe_file_reports_its_dialect_in_json(tmp_path: Path) -> None:
+    source = shared_file("pnml-dialects/dining_philosophers_pipe.xml")
+    target = tmp_path / "philosophers.yaml"
+    code, out, _ = _run(str(source), str(target), "--format", "json")
+    assert code == 0, out
+    summary = json.loads(out)
+    assert summary["dialect"] == "pipe"
+    assert summary["source_format"] == "pnml" and summary["target_format"] == "yaml"
+    assert (summary["places"], summary["transitions"], summary["arcs"]) == (15, 10, 40)
+    net = load_net_yaml(target)
+    assert sum(p.tokens for p in net.places) == 10
+
+
+def test_jarp_to_standard_pnml_text_report(tmp_path: Path) -> None:
+    source = shared_file("pnml-dialects/sensing_jarp.pnml")
+    target = tmp_path / "sensing.pnml"
+    code, out, err = _run(str(source), str(target))
+    assert code == 0, out
+    assert "Jarp" in out and "dialect jarp" in out
+    assert "ignored 44 toolspecific blocks of tool 'JARP'" in err
+    net = load_pnml(target)
+    assert net.place("p2").label == "gotopose_6_2_0.exec"
+
+
+def test_bad_input_is_reported_without_traceback(tmp_path: Path) -> None:
+    broken = tmp_path / "broken.pnml"
+    broken.write_text(
+        '<pnml><net id="n" type="P/T net"><place id="p"><initialMarking><value>two</value>'
+        "</initialMarking></place></net></pnml>",
+        encoding="utf-8",
+    )
+    target = tmp_path / "out.yaml"
+    code, out, err = _run(str(broken), str(target))
+    assert code == 2
+    assert "Traceback" not in out + err
+    assert "initialMarking of place 'p' is not a whole number: 'two'" in err
+    assert not target.exists()
+
+
+def test_unknown_suffix_and_missing_file(tmp_path: Path) -> None:
+    code, _, err = _run(str(SHIPPED), str(tmp_path / "out.txt"))
+    assert code == 2 and "suffix '.txt'" in err
+    code, _, err = _run(str(tmp_path / "missing.pnml"), str(tmp_path / "out.yaml"))
+    assert code == 2 and "no such file" in err
+
+
+def test_help_has_an_example() -> None:
+    result = CliRunner().invoke(main, ["net", "convert", "--help"])
+    assert result.exit_code == 0
+    assert "smartloc net convert nets/smart_localization.yaml" in result.output
