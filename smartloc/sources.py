@@ -11,14 +11,13 @@ without changes to the runtime:
 
 Recorded sequences are read by :class:`RecordedSource`: a JSON-lines file of frames
 (:func:`frame_to_json` / :func:`frame_from_json`, the format ``smartloc run`` can also write) or a
-CARMEN log through :func:`smartloc.io.carmen.read_carmen`. :func:`frames_from_records` turns any
+CARMEN log through :func:`smartloc.io.carmen.iter_carmen`. :func:`frames_from_records` turns any
 time-ordered stream of log records (scans, odometry, true poses) into frames, whatever file
 format they came from.
 """
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
 from collections.abc import Iterable, Iterator, Mapping, Sequence
@@ -390,9 +389,9 @@ def frames_from_records(
 class RecordedSource:
     """Frames replayed from a recorded file: JSON lines of frames, or a CARMEN log.
 
-    The format is chosen by the file name: ``.jsonl`` (optionally ``.gz``-less) is the frame
+    The format is chosen by the file name: ``.jsonl`` is the frame
     format of :func:`read_frames_jsonl`; anything else (``.log``, ``.clf``, ``.gz``) is read as
-    CARMEN through :func:`smartloc.io.carmen.read_carmen`.
+    CARMEN (streamed by :func:`smartloc.io.carmen.iter_carmen`; rear lasers are ignored).
 
     Attributes:
         path: The recorded file.
@@ -413,13 +412,13 @@ class RecordedSource:
     def _all_frames(self) -> Iterator[Frame]:
         if self.kind == "jsonl":
             return read_frames_jsonl(self.path)
-        if not self.path.exists():
-            raise InputFileError.single(
-                "recorded log not found", file=str(self.path), hint="check the source path"
-            )
-        # Imported here: only CARMEN replays need the parser.
-        carmen = importlib.import_module("smartloc.io.carmen")
-        records: Iterable[object] = carmen.read_carmen(self.path)
+        from smartloc.io.carmen import iter_carmen  # only CARMEN replays need the parser
+
+        records = (
+            line.record
+            for line in iter_carmen(self.path)
+            if line.record is not None and line.message != "RLASER"
+        )
         return frames_from_records(records)
 
     def frames(self) -> Iterator[Frame]:

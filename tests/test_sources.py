@@ -124,3 +124,16 @@ def test_memory_source_and_motion_command_json() -> None:
     src.close()
     cmd = MotionCommand("planned", goals=(Pose2D(1, 2, 0),))
     assert cmd.to_json() == {"mode": "planned", "goals": [[1, 2, 0]], "speed": None}
+
+
+def test_recorded_carmen_intel_log_yields_scans_with_raw_odometry() -> None:
+    from tests.conftest import shared_file
+
+    path = shared_file("laser/intel-910-raw.clf.gz")
+    src = RecordedSource(path, limit=3)
+    assert src.kind == "carmen"
+    frames = list(src.frames())
+    assert len(frames) == 3
+    assert frames[0].scan is not None
+    assert frames[0].scan.n_beams == 180
+    assert frames[0].time < frames[1].time < frames[2].time

@@ -1,0 +1,210 @@
+"""Behaviours that carry out the place actions of the behaviour net.
+
+Five behaviours, one per action name of ``nets/smart_localization.yaml``:
+
+- ``motion`` (action ``motion: random | planned | stop``): asks the robot for random
+  exploration or the planned path through ``goals``; a closed-loop source (the simulator, a
+  robot) moves accordingly, a recorded log just records the request;
+- ``pose_source`` (``pose_source: localizer | odometry | none``): where the published pose
+  comes from;
+- ``update_gate`` (``update: normal | skip``): whether the localizers' sensor update runs from
+  the next cycle;
+- ``speech`` (``say: "text"``): says the text once each time it appears in the marking; always
+  logged and recorded, spoken through ``espeak-ng`` when ``speak: true`` and the program is
+  installed;
+- ``samples`` (``samples: global | tracking``): switches the localizers' sample count.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from collections.abc import Mapping
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from smartloc.errors import PluginError
+from smartloc.hookspecs import BehaviourSpec, Control, NoOptions, SetupContext, hookimpl
+from smartloc.net.model import ActionValue
+from smartloc.se2 import Pose2D
+from smartloc.sources import MotionCommand
+
+__all__ = [
+    "MotionBehaviour",
+    "MotionOptions",
+    "PoseSourceBehaviour",
+    "SampleBehaviour",
+    "SpeechBehaviour",
+    "SpeechOptions",
+    "UpdateGateBehaviour",
+    "smartloc_behaviours",
+]
+
+
+def _choice(action: str, value: ActionValue, allowed: tuple[str, ...]) -> str:
+    if not isinstance(value, str) or value not in allowed:
+        raise PluginError(
+            f"action {action}: {value!r} is not one of {', '.join(allowed)}; fix the net's actions"
+        )
+    return value
+
+
+class MotionOptions(BaseModel):
+    """Options of the ``motion`` behaviour."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    goals: tuple[tuple[float, float, float], ...] = Field(
+        (), description="Goal poses [x m, y m, theta rad] of the planned path (map frame)."
+    )
+    speed: float | None = Field(None, gt=0, description="Requested speed, m/s (None: default).")
+
+
+class MotionBehaviour:
+    """``motion: random | planned | stop`` -> a motion request to the robot."""
+
+    def __init__(self, options: MotionOptions) -> None:
+        self._goals = tuple(Pose2D(*g) for g in options.goals)
+        self._speed = options.speed
+
+    def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
+        """Request the marked motion mode (every cycle, so a restarted robot catches up)."""
+        if "motion" not in actions:
+            return
+        mode = _choice("motion", actions["motion"], ("random", "planned", "stop"))
+        goals = self._goals if mode == "planned" else ()
+        if mode == "random":
+            control.request_motion(MotionCommand("random", goals, self._speed))
+        elif mode == "planned":
+            control.request_motion(MotionCommand("planned", goals, self._speed))
+        else:
+            control.request_motion(MotionCommand("stop"))
+
+
+class PoseSourceBehaviour:
+    """``pose_source: localizer | odometry | none`` -> the published pose's source."""
+
+    def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
+        """Set the pose source of this cycle."""
+        if "pose_source" not in actions:
+            return
+        source = _choice("pose_source", actions["pose_source"], ("localizer", "odometry", "none"))
+        if source == "localizer":
+            control.set_pose_source("localizer")
+        elif source == "odometry":
+            control.set_pose_source("odometry")
+        else:
+            control.set_pose_source("none")
+
+
+class UpdateGateBehaviour:
+    """``update: normal | skip`` -> whether the sensor update runs."""
+
+    def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
+        """Enable or skip the next cycle's sensor update."""
+        if "update" not in actions:
+            return
+        value = _choice("update", actions["update"], ("normal", "skip"))
+        control.set_update(value == "normal")
+
+
+class SampleBehaviour:
+    """``samples: global | tracking`` -> the localizers' sample regime."""
+
+    def __init__(self) -> None:
+        self._mode: str | None = None
+
+    def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
+        """Switch the sample regime when the marked one changes."""
+        if "samples" not in actions:
+            return
+        mode = _choice("samples", actions["samples"], ("global", "tracking"))
+        if mode == self._mode:
+            return
+        self._mode = mode
+        control.set_sample_mode("global" if mode == "global" else "tracking")
+
+
+class SpeechOptions(BaseModel):
+    """Options of the ``speech`` behaviour."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    speak: bool = Field(False, description="Speak through espeak-ng when it is installed.")
+    program: str = Field("espeak-ng", min_length=1, description="Speech program to run.")
+    voice: str | None = Field(None, description="espeak-ng voice (-v), e.g. `en-us`.")
+    words_per_minute: int = Field(160, ge=80, le=450, description="Speech rate (-s), wpm.")
+
+
+class SpeechBehaviour:
+    """``say: "text"`` -> said once when it appears (logged; spoken when enabled)."""
+
+    def __init__(self, options: SpeechOptions, context: SetupContext) -> None:
+        self.options = options
+        self._log = context.log
+        self._last: str | None = None
+        self._program = shutil.which(options.program) if options.speak else None
+        if options.speak and self._program is None:
+            self._log.warning("speech: %s not found; messages are only logged", options.program)
+
+    def command_line(self, text: str) -> list[str]:
+        """The speech program's command line for ``text``."""
+        cmd = [self._program or self.options.program, "-s", str(self.options.words_per_minute)]
+        if self.options.voice:
+            cmd += ["-v", self.options.voice]
+        return [*cmd, "--", text]
+
+    def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
+        """Say the text on the cycle it appears; forget it when its place is unmarked."""
+        text = actions.get("say")
+        if text is None:
+            self._last = None
+            return
+        if not isinstance(text, str):
+            raise PluginError(f"action say: expected a text, got {text!r}; fix the net's actions")
+        if text == self._last:
+            return
+        self._last = text
+        control.say(text)
+        self._log.info("say: %s", text)
+        if self._program is not None:
+            subprocess.Popen(
+                self.command_line(text),
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+
+
+def _motion(options: MotionOptions, context: SetupContext) -> MotionBehaviour:
+    return MotionBehaviour(options)
+
+
+def _pose_source(options: NoOptions, context: SetupContext) -> PoseSourceBehaviour:
+    return PoseSourceBehaviour()
+
+
+def _update(options: NoOptions, context: SetupContext) -> UpdateGateBehaviour:
+    return UpdateGateBehaviour()
+
+
+def _samples(options: NoOptions, context: SetupContext) -> SampleBehaviour:
+    return SampleBehaviour()
+
+
+def _speech(options: SpeechOptions, context: SetupContext) -> SpeechBehaviour:
+    return SpeechBehaviour(options, context)
+
+
+@hookimpl
+def smartloc_behaviours() -> list[BehaviourSpec[Any]]:
+    """The five built-in behaviours."""
+    return [
+        BehaviourSpec("motion", MotionOptions, _motion, ("motion",), "random / planned / stop"),
+        BehaviourSpec(
+            "pose_source", NoOptions, _pose_source, ("pose_source",), "published pose source"
+        ),
+        BehaviourSpec("update_gate", NoOptions, _update, ("update",), "skip the sensor update"),
+        BehaviourSpec("speech", SpeechOptions, _speech, ("say",), "log / espeak-ng speech"),
+        BehaviourSpec("samples", NoOptions, _samples, ("samples",), "global / tracking samples"),
+    ]
