@@ -1,0 +1,231 @@
+"""Numba kernels of the explicit state-space exploration (private to reachability.py).
+
+States are rows of ``W`` uint64 words; place ``p`` occupies bits ``shift[p]`` to
+``shift[p] + bits[p] - 1`` of word ``word[p]`` (a field never straddles two words). Because
+every field stays in range, firing transition ``t`` adds the same packed constant
+``delta[t]`` to the row (two's-complement wrap-around does the subtraction), so a successor
+costs ``W`` additions. Duplicates are removed with an open-addressing hash table of state
+numbers (linear probing, power-of-two size, load kept under one half).
+
+The BFS is resumable: :func:`bfs_chunk` expands states ``head, head + 1, ...`` in discovery
+order (a FIFO queue for free) and returns to Python when the frontier is empty, a chunk is
+done (progress and time budget are checked there), a buffer is full (Python grows it and calls
+again) or the state budget is reached.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "STATUS_BUFFER_FULL",
+    "STATUS_CHUNK_DONE",
+    "STATUS_DONE",
+    "STATUS_MAX_STATES",
+    "STATUS_OVERFLOW",
+    "bfs_chunk",
+    "rebuild_table",
+    "token_stats",
+    "unpack_rows",
+]
+
+STATUS_DONE = 0
+STATUS_CHUNK_DONE = 1
+STATUS_BUFFER_FULL = 2
+STATUS_MAX_STATES = 3
+STATUS_OVERFLOW = 4
+
+_MUL1 = np.uint64(0xBF58476D1CE4E5B9)
+_MUL2 = np.uint64(0x94D049BB133111EB)
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_S30 = np.uint64(30)
+_S27 = np.uint64(27)
+_S31 = np.uint64(31)
+
+
+@njit(cache=True, inline="always")
+def _mix(x: np.uint64) -> np.uint64:  # pragma: no cover - compiled
+    x = (x ^ (x >> _S30)) * _MUL1
+    x = (x ^ (x >> _S27)) * _MUL2
+    return x ^ (x >> _S31)
+
+
+@njit(cache=True, inline="always")
+def _hash_row(row: np.ndarray) -> np.uint64:  # pragma: no cover - compiled
+    h = _GOLDEN
+    for w in range(row.shape[0]):
+        h = _mix(h ^ row[w]) + _GOLDEN
+    return h
+
+
+@njit(cache=True)
+def rebuild_table(keys: np.ndarray, n_states: int, table: np.ndarray) -> None:  # pragma: no cover
+    """Insert states ``0 .. n_states - 1`` of ``keys`` into an empty ``table`` (0 = free)."""
+    mask = np.uint64(table.shape[0] - 1)
+    for s in range(n_states):
+        idx = _hash_row(keys[s]) & mask
+        while table[idx] != 0:
+            idx = (idx + np.uint64(1)) & mask
+        table[idx] = s + 1
+
+
+@njit(cache=True)
+def bfs_chunk(
+    keys: np.ndarray,
+    table: np.ndarray,
+    parent_edge: np.ndarray,
+    edge_src: np.ndarray,
+    edge_dst: np.ndarray,
+    edge_tr: np.ndarray,
+    counters: np.ndarray,
+    word: np.ndarray,
+    shift: np.ndarray,
+    fmask: np.ndarray,
+    need_ptr: np.ndarray,
+    need_place: np.ndarray,
+    need_val: np.ndarray,
+    inh_ptr: np.ndarray,
+    inh_place: np.ndarray,
+    inh_val: np.ndarray,
+    lim_ptr: np.ndarray,
+    lim_place: np.ndarray,
+    lim_val: np.ndarray,
+    ovf_ptr: np.ndarray,
+    ovf_place: np.ndarray,
+    ovf_val: np.ndarray,
+    delta: np.ndarray,
+    max_states: int,
+    head_limit: int,
+) -> int:  # pragma: no cover - compiled
+    """Expand states from ``counters[1]`` on; see the module docstring.
+
+    ``counters`` is ``[n_states, head, n_edges, overflow_place]`` and is updated in place.
+    ``lim_*`` lists, per transition, ``(place, limit)``: enabled only while ``M[p] <= limit``
+    (capacities). ``ovf_*`` lists ``(place, limit)`` for the field widths: an enabled
+    transition with ``M[p] > limit`` would overflow the field of ``p``; the kernel then stops
+    with ``STATUS_OVERFLOW`` and ``counters[3] = p`` (the caller widens the field).
+
+    Returns:
+        A ``STATUS_*`` code.
+    """
+    n_states = counters[0]
+    head = counters[1]
+    n_edges = counters[2]
+    n_tr = need_ptr.shape[0] - 1
+    n_places = word.shape[0]
+    W = keys.shape[1]
+    tmask = np.uint64(table.shape[0] - 1)
+    m = np.zeros(n_places, dtype=np.int64)
+    succ = np.zeros(W, dtype=np.uint64)
+    status = STATUS_DONE
+    while head < n_states:
+        if head >= head_limit:
+            status = STATUS_CHUNK_DONE
+            break
+        if (
+            n_states + n_tr > keys.shape[0]
+            or n_edges + n_tr > edge_src.shape[0]
+            or 2 * (n_states + n_tr) > table.shape[0]
+        ):
+            status = STATUS_BUFFER_FULL
+            break
+        row = keys[head]
+        for p in range(n_places):
+            m[p] = np.int64((row[word[p]] >> shift[p]) & fmask[p])
+        stop = False
+        for t in range(n_tr):
+            ok = True
+            for k in range(need_ptr[t], need_ptr[t + 1]):
+                if m[need_place[k]] < need_val[k]:
+                    ok = False
+                    break
+            if not ok:
+                continue
+            for k in range(inh_ptr[t], inh_ptr[t + 1]):
+                if m[inh_place[k]] >= inh_val[k]:
+                    ok = False
+                    break
+            if not ok:
+                continue
+            for k in range(lim_ptr[t], lim_ptr[t + 1]):
+                if m[lim_place[k]] > lim_val[k]:
+                    ok = False
+                    break
+            if not ok:
+                continue
+            for k in range(ovf_ptr[t], ovf_ptr[t + 1]):
+                if m[ovf_place[k]] > ovf_val[k]:
+                    counters[3] = ovf_place[k]
+                    stop = True
+                    status = STATUS_OVERFLOW
+                    break
+            if stop:
+                break
+            for w in range(W):
+                succ[w] = row[w] + delta[t, w]
+            idx = _hash_row(succ) & tmask
+            dst = -1
+            while table[idx] != 0:
+                cand = table[idx] - 1
+                same = True
+                for w in range(W):
+                    if keys[cand, w] != succ[w]:
+                        same = False
+                        break
+                if same:
+                    dst = cand
+                    break
+                idx = (idx + np.uint64(1)) & tmask
+            if dst < 0:
+                if n_states >= max_states:
+                    stop = True
+                    status = STATUS_MAX_STATES
+                    break
+                dst = n_states
+                for w in range(W):
+                    keys[dst, w] = succ[w]
+                table[idx] = dst + 1
+                parent_edge[dst] = n_edges
+                n_states += 1
+            edge_src[n_edges] = head
+            edge_dst[n_edges] = dst
+            edge_tr[n_edges] = t
+            n_edges += 1
+        if stop:
+            break
+        head += 1
+    counters[0] = n_states
+    counters[1] = head
+    counters[2] = n_edges
+    return status
+
+
+@njit(cache=True)
+def unpack_rows(
+    packed: np.ndarray, word: np.ndarray, shift: np.ndarray, fmask: np.ndarray, out: np.ndarray
+) -> None:  # pragma: no cover - compiled
+    """Write the token counts of every packed row into ``out`` (``(S, P)``)."""
+    for s in range(packed.shape[0]):
+        for p in range(word.shape[0]):
+            out[s, p] = (packed[s, word[p]] >> shift[p]) & fmask[p]
+
+
+@njit(cache=True)
+def token_stats(
+    packed: np.ndarray, word: np.ndarray, shift: np.ndarray, fmask: np.ndarray
+) -> tuple[np.ndarray, np.int64]:  # pragma: no cover - compiled
+    """Most tokens per place and most tokens in one marking, without unpacking all rows."""
+    n_places = word.shape[0]
+    per_place = np.zeros(n_places, dtype=np.int64)
+    best_sum = np.int64(0)
+    for s in range(packed.shape[0]):
+        total = np.int64(0)
+        for p in range(n_places):
+            n = np.int64((packed[s, word[p]] >> shift[p]) & fmask[p])
+            total += n
+            if n > per_place[p]:
+                per_place[p] = n
+        if total > best_sum:
+            best_sum = total
+    return per_place, best_sum
