@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from smartloc.errors import UnboundedNetError
+from smartloc.errors import TransitionNotEnabledError, UnboundedNetError
 from smartloc.net import engine
+from smartloc.net.compiled import CompiledNet
 from smartloc.net.reachability import PackedLayout, ProgressInfo, explore
 from tests.net.reach_helpers import (
     engine_graph,
@@ -16,7 +17,7 @@ from tests.net.reach_helpers import (
 )
 
 
-def ring(n: int, tokens: int = 1) -> object:
+def ring(n: int, tokens: int = 1) -> CompiledNet:
     places = [{"id": f"p{i}", "tokens": tokens if i == 0 else 0} for i in range(n)]
     transitions = [{"id": f"t{i}", "in": [f"p{i}"], "out": [f"p{(i + 1) % n}"]} for i in range(n)]
     return make_net(places, transitions)
@@ -159,9 +160,9 @@ def test_memory_per_state_is_a_few_words() -> None:
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_nets())
-def test_random_nets_with_extensions_match_the_engine(cnet: object) -> None:
-    g = explore(cnet)  # type: ignore[arg-type]
-    ref_states, ref_edges = engine_graph(cnet)  # type: ignore[arg-type]
+def test_random_nets_with_extensions_match_the_engine(cnet: CompiledNet) -> None:
+    g = explore(cnet)
+    ref_states, ref_edges = engine_graph(cnet)
     states, edges = graph_sets(g)
     assert g.complete
     assert states == ref_states
@@ -171,23 +172,23 @@ def test_random_nets_with_extensions_match_the_engine(cnet: object) -> None:
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_nets(extensions=False, capacities=False))
-def test_random_plain_nets_match_snakes_state_graph(cnet: object) -> None:
+def test_random_plain_nets_match_snakes_state_graph(cnet: CompiledNet) -> None:
     try:
-        g = explore(cnet)  # type: ignore[arg-type]
+        g = explore(cnet)
     except UnboundedNetError as exc:
         # Check the witness: prefix then the pump, fired on the engine, grows the place.
         for place, prefix, pump in exc.witnesses:
-            m = engine.initial_marking(cnet)  # type: ignore[arg-type]
+            m = engine.initial_marking(cnet)
             try:
                 for t in prefix:
-                    m = engine.fire(cnet, m, t)  # type: ignore[arg-type]
-            except Exception:  # noqa: BLE001 - an inexact prefix needs earlier pumps
+                    m = engine.fire(cnet, m, t)
+            except TransitionNotEnabledError:  # an inexact prefix needs earlier pumps first
                 continue
-            p = cnet.place_index[place]  # type: ignore[attr-defined]
+            p = cnet.place_index[place]
             before = m[p]
             for _ in range(3):
                 for t in pump:
-                    m = engine.fire(cnet, m, t)  # type: ignore[arg-type]
+                    m = engine.fire(cnet, m, t)
             assert m[p] >= before + 3
         return
-    assert graph_sets(g)[0] == snakes_markings(cnet)  # type: ignore[arg-type]
+    assert graph_sets(g)[0] == snakes_markings(cnet)
