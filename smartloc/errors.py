@@ -23,6 +23,7 @@ __all__ = [
     "NetFileError",
     "OutputFileError",
     "PluginError",
+    "PluginOutputError",
     "SmartlocError",
     "TransitionNotEnabledError",
     "UnboundedNetError",
@@ -169,6 +170,13 @@ class PluginError(UserError):
     """A plugin is broken: bad hook implementation, bad options model, missing provider.
 
     The message names the plugin, the hook and the argument concerned.
+    """
+
+
+class PluginOutputError(PluginError):
+    """A plugin returned malformed output (a NaN pose, a covariance of the wrong shape, ...).
+
+    The runtime isolates it: it becomes a fault event (``LocalizerFault``) and a fault record.
     """
 
 
