@@ -39,6 +39,7 @@ from __future__ import annotations
 import difflib
 import json
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -73,8 +74,21 @@ _PLACE_CHILDREN = ("capacity", "action")
 _TRANSITION_CHILDREN = ("event", "priority", "read", "inhibit")
 
 
+_XML_ILLEGAL = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
 def xml_text(value: str) -> str:
-    """Escape character data so it reads back exactly (``&``, ``<``, ``>``, carriage returns)."""
+    """Escape character data so it reads back exactly (``&``, ``<``, ``>``, carriage returns).
+
+    Raises:
+        ValueError: The text holds a character XML 1.0 cannot represent (e.g. U+0001).
+    """
+    bad = _XML_ILLEGAL.search(value)
+    if bad is not None:
+        raise ValueError(
+            f"the text {value!r} holds the character U+{ord(bad.group()):04X}, which XML 1.0"
+            " cannot represent; remove it"
+        )
     return (
         value.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("\r", "&#13;")
     )
