@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from smartloc.errors import InputFileError
+from smartloc.errors import MapFileError
 from smartloc.maps.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from smartloc.se2 import Pose2D
 
@@ -35,20 +35,20 @@ def read_image(path: str | Path) -> npt.NDArray[np.float64]:
     """Read an image as ``(H, W)`` grey levels 0..255 (NaN where fully transparent).
 
     Raises:
-        InputFileError: The file is missing or is not an image Pillow can decode.
+        MapFileError: The file is missing or is not an image Pillow can decode.
     """
     from PIL import Image, UnidentifiedImageError
 
     p = Path(path)
     if not p.is_file():
-        raise InputFileError.single(
+        raise MapFileError.single(
             "map image not found", file=str(path), hint="check the path (relative to the YAML)"
         )
     try:
         with Image.open(p) as im:
             im.load()
             if im.mode in ("I;16", "I;16B", "I;16L", "I"):
-                raise InputFileError.single(
+                raise MapFileError.single(
                     f"{im.mode} images are not supported",
                     file=str(path),
                     hint="save the map as an 8-bit grey or RGB image",
@@ -64,7 +64,7 @@ def read_image(path: str | Path) -> npt.NDArray[np.float64]:
             rgb: npt.NDArray[np.float64] = np.asarray(im.convert("RGB"), dtype=np.float64)
             return np.asarray(rgb.mean(axis=-1), dtype=np.float64)
     except (UnidentifiedImageError, OSError, SyntaxError) as exc:
-        raise InputFileError.single(
+        raise MapFileError.single(
             f"cannot decode the image: {exc}",
             file=str(path),
             hint="use a PNG, PGM or another format Pillow reads",
@@ -91,13 +91,15 @@ def image_to_grid(
         occupied_thresh: ``p`` above which a pixel is occupied (trinary and scale).
         free_thresh: ``p`` below which a pixel is free (trinary and scale).
         mode: ``trinary`` (occupied 100 / free 0 / unknown -1), ``scale`` (in-between pixels
-            keep ``p`` as a percentage) or ``raw`` (the grey level is the cell value, 0..100,
-            anything else unknown).
+            keep ``100 p``; map_server rescales them between the thresholds instead) or
+            ``raw`` (the grey level is the cell value, 0..100, anything else unknown).
     """
     v = np.asarray(pixels, dtype=np.float64)
     transparent = np.isnan(v)
     v = np.where(transparent, 0.0, v)
     if mode == "raw":
+        if negate:
+            v = 255.0 - v
         raw = np.where((v >= 0) & (v <= 100) & ~transparent, v, UNKNOWN)
         values = np.flipud(raw).astype(np.int8)
     else:
@@ -105,10 +107,8 @@ def image_to_grid(
         if mode == "trinary":
             cells = np.full(v.shape, UNKNOWN, dtype=np.int8)
         else:
-            cells = np.rint(99.0 * (p - free_thresh) / (occupied_thresh - free_thresh)).astype(
-                np.int8
-            )
-            cells = np.clip(cells, 0, 100).astype(np.int8)
+            # In-between pixels keep P(occupied) in percent (map_server rescales them).
+            cells = np.clip(np.rint(100.0 * p), 0, 100).astype(np.int8)
         cells[p > occupied_thresh] = OCCUPIED
         cells[p < free_thresh] = FREE
         cells[transparent] = UNKNOWN
@@ -169,7 +169,7 @@ def read_image_map(
         mode: See :func:`image_to_grid`.
 
     Raises:
-        InputFileError: The file is missing or not an image.
+        MapFileError: The file is missing or not an image.
     """
     return image_to_grid(
         read_image(path),
