@@ -104,7 +104,7 @@ def test_ef_witness_and_failure_note() -> None:
     ex2 = Checker(space).explain(parse_formula("EF r"))
     assert not ex2.holds
     assert ex2.path.states == (0,)
-    assert any("no single path" in n for n in ex2.notes)
+    assert ex2.notes == ("no state reachable from the last state shown satisfies r",)
 
 
 def test_nested_counterexample_ag_ax_labelled() -> None:

@@ -225,6 +225,16 @@ class Checker:
         path = self._witness(start, f, holds, notes)
         return Explanation(holds, path, tuple(dict.fromkeys(notes)))
 
+    def shortest_path_to(self, target: BoolArray) -> Path | None:
+        """A shortest path from an initial state to a ``target`` state, or ``None``."""
+        every = np.ones(self.n, dtype=bool)
+        best: Path | None = None
+        for s in self.space.initial:
+            p = self._shortest(int(s), every, target)
+            if p is not None and (best is None or len(p.states) < len(best.states)):
+                best = p
+        return best
+
     # ------------------------------------------------------------------ evaluation
     def _edge_mask(self, events: Sequence[str]) -> BoolArray | None:
         if not events:
@@ -477,7 +487,7 @@ class Checker:
                     t = int(self._dst[e])
                     step = Path((s, t), (e,))
                     return step.then(self._witness(t, f.arg, f.quantifier == "E", notes))
-            notes.append(_universal_note(f, positive))
+            _note(notes, _universal_note(f, positive))
             return here
         if isinstance(f, Unary):
             arg = self.sat(f.arg)
@@ -495,7 +505,7 @@ class Checker:
                 lasso = self._lasso(s, inside)
                 notes.append(_lasso_note(lasso, f.arg, positive))
                 return lasso
-            notes.append(_universal_note(f, positive))
+            _note(notes, _universal_note(f, positive))
             return here
         if isinstance(f, Until):
             a, b = self.sat(f.left), self.sat(f.right)
@@ -515,17 +525,30 @@ class Checker:
                 lasso = self._lasso(s, ~self.sat(f) & ~b)
                 notes.append(_lasso_note(lasso, Not(f.right), True))
                 return lasso
-            notes.append(_universal_note(f, positive))
+            _note(notes, _universal_note(f, positive))
             return here
         return here
 
 
-def _universal_note(f: Formula, positive: bool) -> str:
-    verdict = "holds" if positive else "fails"
-    return (
-        f"{to_text(f)} {verdict} on every path from the last state shown; no single path"
-        " demonstrates it"
-    )
+def _universal_note(f: Formula, positive: bool) -> str | None:
+    """Why the path stops here: a claim about *all* paths, which no single path shows."""
+    if positive:
+        return None  # a universal formula that holds needs no explanation beyond its verdict
+    if isinstance(f, Unary) and f.op == "EF":
+        return f"no state reachable from the last state shown satisfies {to_text(f.arg)}"
+    if isinstance(f, Next):
+        label = f" along {'+'.join(f.events)}" if f.events else ""
+        return f"no successor{label} of the last state shown satisfies {to_text(f.arg)}"
+    if isinstance(f, Unary) and f.op == "EG":
+        return f"every path from the last state shown eventually leaves {to_text(f.arg)}"
+    if isinstance(f, Until):
+        return f"no path from the last state shown keeps {to_text(f.left)} until {to_text(f.right)}"
+    return f"{to_text(f)} fails on every path from the last state shown"
+
+
+def _note(notes: list[str], note: str | None) -> None:
+    if note:
+        notes.append(note)
 
 
 def _lasso_note(lasso: Path, f: Formula, positive: bool) -> str:
