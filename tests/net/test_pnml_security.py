@@ -159,3 +159,19 @@ def test_malformed_xml_is_a_located_error() -> None:
     (diag,) = info.value.diagnostics
     assert diag.file == "cut.pnml" and diag.line == 3
     assert "not well-formed XML" in diag.message
+
+
+def test_deeply_nested_pages_do_not_exhaust_the_stack() -> None:
+    depth = 5000
+    body = (
+        "".join(f'<page id="g{i}">' for i in range(depth))
+        + '<place id="p"><initialMarking><text>1</text></initialMarking></place>'
+        + '<transition id="t"/><arc id="a" source="p" target="t"/>'
+        + "</page>" * depth
+    )
+    data = (
+        '<pnml><net id="n" type="http://www.pnml.org/version-2009/grammar/ptnet">'
+        f"{body}</net></pnml>"
+    ).encode()
+    net = parse_pnml(data, "deep.pnml").net
+    assert net.initial_tokens() == {"p": 1}

@@ -185,36 +185,44 @@ class _Reader:
         raise self.fail()
 
     # ----------------------------------------------------------------- collection
-    def collect(self, container: XmlNode, out: _Collected) -> None:
-        for child in container.children:
-            tag = child.tag
-            if tag == "page":
-                self.collect(child, out)
-            elif tag in _NODE_TAGS or tag == "arc":
-                element_id = child.attrib.get("id", "").strip()
-                if not element_id:
-                    self.error(child, f"a <{tag}> has no id attribute", 'add id="..."')
-                    continue
-                if element_id in out.nodes or element_id in out.arc_ids:
-                    self.error(
-                        child,
-                        f"the id {element_id!r} is used twice",
-                        "ids must be unique in the whole file",
-                        element_id,
-                    )
-                    continue
-                if tag == "arc":
-                    out.arcs.append(child)
-                    out.arc_ids.add(element_id)
-                else:
-                    out.nodes[element_id] = _Node(tag, child)
-            elif tag == "toolspecific":
-                tool = child.attrib.get("tool", "")
-                if tool != ext.TOOL:
-                    out.foreign_tools[tool] = out.foreign_tools.get(tool, 0) + 1
-            elif tag not in _IGNORED_TAGS:
-                out.ignored[tag] = out.ignored.get(tag, 0) + 1
-            self.count_foreign(child, out)
+    def collect(self, net: XmlNode, out: _Collected) -> None:
+        """Gather the net's objects from all pages, depth first in document order."""
+        # An explicit stack, so even thousands of nested pages cannot exhaust the recursion.
+        stack = [iter(net.children)]
+        while stack:
+            child = next(stack[-1], None)
+            if child is None:
+                stack.pop()
+            elif child.tag == "page":
+                stack.append(iter(child.children))
+            else:
+                self.collect_one(child, out)
+
+    def collect_one(self, child: XmlNode, out: _Collected) -> None:
+        tag = child.tag
+        if tag in _NODE_TAGS or tag == "arc":
+            element_id = child.attrib.get("id", "").strip()
+            if not element_id:
+                self.error(child, f"a <{tag}> has no id attribute", 'add id="..."')
+            elif element_id in out.nodes or element_id in out.arc_ids:
+                self.error(
+                    child,
+                    f"the id {element_id!r} is used twice",
+                    "ids must be unique in the whole file",
+                    element_id,
+                )
+            elif tag == "arc":
+                out.arcs.append(child)
+                out.arc_ids.add(element_id)
+            else:
+                out.nodes[element_id] = _Node(tag, child)
+        elif tag == "toolspecific":
+            tool = child.attrib.get("tool", "")
+            if tool != ext.TOOL:
+                out.foreign_tools[tool] = out.foreign_tools.get(tool, 0) + 1
+        elif tag not in _IGNORED_TAGS:
+            out.ignored[tag] = out.ignored.get(tag, 0) + 1
+        self.count_foreign(child, out)
 
     def count_foreign(self, node: XmlNode, out: _Collected) -> None:
         if node.tag in ("page", "toolspecific"):
