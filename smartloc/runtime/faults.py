@@ -1,0 +1,205 @@
+"""Fault isolation: checking plugin output and turning plugin failures into fault records.
+
+A plugin that raises, or returns malformed output (a NaN pose, a covariance of the wrong shape,
+an event that is not a string), must not stop the robot. The runtime calls every plugin part
+through :func:`guarded`, checks what it returned with :func:`check_estimate` and
+:func:`check_monitor_output`, and records a :class:`Fault` naming the part, its plugin, the
+stage and the reason. A localizer fault raises the ``LocalizerFault`` event, a monitor fault
+``MonitorFault``; the net can route them (the shipped net sends ``LocalizerFault`` to dead
+reckoning).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any, Literal, TypeVar
+
+import numpy as np
+
+from smartloc.errors import PluginOutputError
+from smartloc.hookspecs import Estimate, MonitorOutput
+from smartloc.se2 import Pose2D
+
+__all__ = [
+    "LOCALIZER_FAULT",
+    "MONITOR_FAULT",
+    "Fault",
+    "FaultKind",
+    "check_estimate",
+    "check_figures",
+    "check_monitor_output",
+    "guarded",
+]
+
+#: The event raised when a localizer fails (the shipped net routes it to dead reckoning).
+LOCALIZER_FAULT = "LocalizerFault"
+#: The event raised when a monitor fails.
+MONITOR_FAULT = "MonitorFault"
+
+FaultKind = Literal["localizer", "monitor", "behaviour", "observer", "source"]
+
+T = TypeVar("T")
+
+_LOG = logging.getLogger("smartloc.runtime")
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One isolated plugin failure.
+
+    Attributes:
+        kind: Which kind of part failed.
+        part: The part's name in the robot config (e.g. ``mcl``).
+        plugin: The plugin that provides it (its entry-point name).
+        stage: What it was doing (``predict``, ``update``, ``estimate``, ``evaluate``, ...).
+        error: The reason: exception type and message, or what was malformed.
+    """
+
+    kind: FaultKind
+    part: str
+    plugin: str
+    stage: str
+    error: str
+
+    def to_json(self) -> dict[str, str]:
+        """A JSON-ready mapping."""
+        return {
+            "kind": self.kind,
+            "part": self.part,
+            "plugin": self.plugin,
+            "stage": self.stage,
+            "error": self.error,
+        }
+
+    def describe(self) -> str:
+        """``localizer mcl (plugin mcl) failed in update: ValueError: ...``."""
+        return (
+            f"{self.kind} {self.part} (plugin {self.plugin}) failed in {self.stage}: {self.error}"
+        )
+
+
+def guarded(
+    call: Callable[[], T],
+    *,
+    kind: FaultKind,
+    part: str,
+    plugin: str,
+    stage: str,
+    faults: list[Fault],
+) -> T | None:
+    """Call a plugin part; on any exception log and record a fault and return ``None``.
+
+    Args:
+        call: The call to make (a closure over the part and its arguments).
+        kind: The part's kind.
+        part: Its config name.
+        plugin: Its plugin.
+        stage: What is being called.
+        faults: The list the fault is appended to.
+
+    Returns:
+        What ``call`` returned, or ``None`` when it raised.
+    """
+    try:
+        return call()
+    except Exception as exc:  # isolation is the point: any plugin error is a fault
+        fault = Fault(kind, part, plugin, stage, f"{type(exc).__name__}: {exc}")
+        faults.append(fault)
+        _LOG.warning("%s", fault.describe())
+        return None
+
+
+def _finite_number(value: Any) -> bool:
+    return (
+        isinstance(value, int | float | np.integer | np.floating)
+        and not isinstance(value, bool)
+        and math.isfinite(float(value))
+    )
+
+
+def check_figures(figures: Any, who: str) -> dict[str, float]:
+    """A mapping of figure names to finite numbers, or :class:`PluginOutputError`."""
+    if not isinstance(figures, Mapping):
+        raise PluginOutputError(f"{who}: figures must be a mapping, got {type(figures).__name__}")
+    out: dict[str, float] = {}
+    for key, value in figures.items():
+        if not isinstance(key, str):
+            raise PluginOutputError(f"{who}: figure names must be text, got {key!r}")
+        if not _finite_number(value):
+            raise PluginOutputError(f"{who}: figure {key!r} must be a finite number, got {value!r}")
+        out[key] = float(value)
+    return out
+
+
+def check_estimate(value: Any, who: str) -> Estimate:
+    """Check a localizer's estimate and return it with clean types.
+
+    Args:
+        value: What ``estimate()`` returned.
+        who: Names the part in messages.
+
+    Returns:
+        The estimate, with ``pose`` a :class:`Pose2D`, float arrays and float figures.
+
+    Raises:
+        PluginOutputError: Not an :class:`Estimate`; non-finite pose; covariance not a finite
+            symmetric ``(3, 3)`` array with a non-negative diagonal; samples not ``(N, 3)``
+            finite; weights not ``(N,)`` finite and non-negative; figures not finite numbers.
+    """
+    if not isinstance(value, Estimate):
+        raise PluginOutputError(f"{who}: estimate() returned {type(value).__name__}, not Estimate")
+    try:
+        pose = np.asarray(value.pose, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise PluginOutputError(f"{who}: pose is not numeric: {value.pose!r}") from exc
+    if pose.shape != (3,):
+        raise PluginOutputError(f"{who}: pose must have 3 values (x, y, theta), got {pose.shape}")
+    if not np.all(np.isfinite(pose)):
+        raise PluginOutputError(f"{who}: pose is not finite: {pose.tolist()}")
+    cov = np.asarray(value.covariance, dtype=np.float64)
+    if cov.shape != (3, 3):
+        raise PluginOutputError(f"{who}: covariance must be 3x3, got shape {cov.shape}")
+    if not np.all(np.isfinite(cov)):
+        raise PluginOutputError(f"{who}: covariance is not finite")
+    if np.any(np.diag(cov) < 0) or not np.allclose(cov, cov.T, atol=1e-9, rtol=1e-6):
+        raise PluginOutputError(f"{who}: covariance must be symmetric with a non-negative diagonal")
+    samples = None
+    if value.samples is not None:
+        samples = np.asarray(value.samples, dtype=np.float64)
+        if samples.ndim != 2 or samples.shape[1] != 3 or not np.all(np.isfinite(samples)):
+            raise PluginOutputError(f"{who}: samples must be a finite (N, 3) array")
+    weights = None
+    if value.weights is not None:
+        weights = np.asarray(value.weights, dtype=np.float64)
+        n = None if samples is None else samples.shape[0]
+        if weights.ndim != 1 or (n is not None and weights.shape[0] != n):
+            raise PluginOutputError(f"{who}: weights must be (N,) matching the samples")
+        if not np.all(np.isfinite(weights)) or np.any(weights < 0):
+            raise PluginOutputError(f"{who}: weights must be finite and non-negative")
+    return Estimate(
+        pose=Pose2D.from_array(pose),
+        covariance=cov,
+        samples=samples,
+        weights=weights,
+        figures=check_figures(value.figures, who),
+    )
+
+
+def check_monitor_output(value: Any, who: str) -> MonitorOutput:
+    """Check a monitor's output.
+
+    Raises:
+        PluginOutputError: Not a :class:`MonitorOutput`, events not a sequence of non-empty
+            strings, or figures not finite numbers.
+    """
+    if not isinstance(value, MonitorOutput):
+        raise PluginOutputError(
+            f"{who}: evaluate() returned {type(value).__name__}, not MonitorOutput"
+        )
+    events: Any = value.events
+    if isinstance(events, str) or not all(isinstance(e, str) and e for e in events):
+        raise PluginOutputError(f"{who}: events must be a sequence of event names, got {events!r}")
+    return MonitorOutput(events=tuple(events), figures=check_figures(value.figures, who))
