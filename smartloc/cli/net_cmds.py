@@ -11,6 +11,8 @@ __all__ = ["net"]
 #: Subcommands of ``smartloc net``: name -> "module:attribute".
 NET_COMMANDS: dict[str, str] = {
     "convert": "smartloc.cli.net_convert:convert",
+    "run": "smartloc.cli.net_run:run",
+    "render": "smartloc.cli.net_run:render",
 }
 
 

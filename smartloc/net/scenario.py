@@ -460,9 +460,9 @@ def run_scenario_file(path: str | Path, *, net: Net | None = None) -> ScenarioRe
         NetFileError: The net file is invalid.
     """
     if net is None:
-        from smartloc.net.yaml_io import load_net_yaml
+        from smartloc.net.io import load_net
 
         raw = load_scenario(path)
-        net = load_net_yaml(resolve_scenario_net(raw, path))
+        net = load_net(resolve_scenario_net(raw, path))
     scn = load_scenario(path, net=net)
     return run_scenario(compile_net(net), scn.cycles, name=scn.name, expect_start=scn.start)
