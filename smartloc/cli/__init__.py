@@ -17,8 +17,12 @@ __all__ = ["main"]
 COMMANDS: dict[str, str] = {
     "net": "smartloc.cli.net_cmds:net",
     "bench": "smartloc.cli.bench_cmds:bench",
+    "verify": "smartloc.cli.verify_cmd:verify",
     "log": "smartloc.cli.log_cmds:log",
     "eval": "smartloc.cli.eval_cmds:eval_group",
+    "plugins": "smartloc.cli.plugins_cmd:plugins",
+    "run": "smartloc.cli.run_cmd:run",
+    "conform": "smartloc.cli.conform_cmd:conform",
 }
 
 

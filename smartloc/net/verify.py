@@ -635,7 +635,7 @@ def verify_file(
 
     def locate_selected(i: int, prop: Property) -> FormulaLocation:
         if i in adhoc:
-            return FormulaLocation(file=None, source="--property")
+            return FormulaLocation(file="<command line>", source="--property")
         if locate is not None:
             return locate(index_in_file[prop.name], prop)
         j = index_in_file[prop.name]

@@ -1,0 +1,212 @@
+"""``smartloc verify``: check the properties declared in net files; JUnit XML for CI."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+from rich.table import Table
+from rich.text import Text
+
+from smartloc.cli._common import (
+    EXIT_CHECK_FAILED,
+    EXIT_OK,
+    EXIT_USER_ERROR,
+    emit_json,
+    err_console,
+    format_option,
+    out_console,
+)
+from smartloc.cli.junit import NetOutcome, property_explanation, write_junit
+from smartloc.errors import InputFileError, UserError
+from smartloc.net.behaviour_graph import BehaviourOptions, cycles_from_patterns
+from smartloc.net.verify import NetReport, PropertyResult, VerifyOptions, verify_file
+from smartloc.resources import find_bundled_net
+
+__all__ = ["verify"]
+
+
+def _resolve(name: str) -> Path:
+    """A net path as given, or a bundled net's path when only its name is given."""
+    path = Path(name)
+    if path.exists():
+        return path
+    bundled = find_bundled_net(name)
+    return bundled if bundled is not None else path
+
+
+def _status(result: PropertyResult) -> Text:
+    if not result.conclusive:
+        return Text("inconclusive", style="bold yellow")
+    if result.passed:
+        return Text("ok", style="green")
+    return Text("FAILED", style="bold red")
+
+
+def _print_report(report: NetReport, show_traces: bool) -> None:
+    console = out_console()
+    sizes = ", ".join(
+        f"{g.states} {'stable markings' if k == 'behaviour' else 'states'} ({k}"
+        f"{'' if g.complete else ', truncated'})"
+        for k, g in report.graphs.items()
+    )
+    console.print(Text.assemble((report.file or report.net, "bold"), f": {sizes or 'no graph'}"))
+    table = Table(show_edge=False, pad_edge=False, box=None)
+    table.add_column("property")
+    table.add_column("graph")
+    table.add_column("verdict")
+    table.add_column("expected")
+    table.add_column("result")
+    for r in report.properties:
+        table.add_row(
+            r.name,
+            r.graph,
+            "holds" if r.holds else "fails",
+            "holds" if r.expected else "fails",
+            _status(r),
+        )
+    console.print(table)
+    for r in report.properties:
+        if show_traces or not r.passed:
+            console.print(Text(f"\n{r.name}:", style="bold"))
+            console.print(Text(property_explanation(r)))
+    failed = sum(not r.passed for r in report.properties)
+    summary = f"{len(report.properties)} properties, {failed} failed"
+    console.print(Text(summary, style="bold red" if failed else "bold green"))
+
+
+def _print_error(file: str, exc: UserError) -> None:
+    console = err_console()
+    if isinstance(exc, InputFileError):
+        console.print(f"[bold red]error:[/] {exc.summary}", markup=True)
+        for d in exc.diagnostics:
+            console.print(f"  {d.format()}", markup=False, highlight=False)
+    else:
+        console.print(f"[bold red]error:[/] {file}: ", markup=True, end="")
+        console.print(str(exc), markup=False, highlight=False)
+
+
+def _error_json(file: str, exc: UserError) -> dict[str, Any]:
+    out: dict[str, Any] = {"file": file, "error": str(exc).splitlines()[0]}
+    if isinstance(exc, InputFileError):
+        out["diagnostics"] = [d.to_dict() for d in exc.diagnostics]
+    return out
+
+
+def _outcome_json(outcome: NetOutcome) -> dict[str, Any]:
+    if outcome.report is not None:
+        return outcome.report.to_dict()
+    assert outcome.error is not None
+    return _error_json(outcome.file, outcome.error)
+
+
+@click.command()
+@click.argument("nets", nargs=-1, required=True, metavar="NET...")
+@click.option(
+    "--property",
+    "-p",
+    "selected",
+    multiple=True,
+    metavar="NAME_OR_FORMULA",
+    help="Check only this property of the net file, or this formula (repeatable).",
+)
+@click.option(
+    "--graph",
+    type=click.Choice(["behaviour", "plain"]),
+    default="behaviour",
+    show_default=True,
+    help="Graph for formulas given with --property.",
+)
+@click.option(
+    "--cycle",
+    "cycles",
+    multiple=True,
+    metavar="PATTERN",
+    help="Behaviour-graph edge alphabet: the events of one cycle in dispatch order, ','"
+    " between events, '|' between alternatives (repeatable). Default: each event alone.",
+)
+@click.option(
+    "--max-states",
+    type=click.IntRange(min=1),
+    default=2_000_000,
+    show_default=True,
+    help="State budget of the plain reachability graph.",
+)
+@click.option(
+    "--time-budget",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Time budget of the plain reachability graph (s).",
+)
+@click.option(
+    "--junit",
+    "junit_path",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Also write a JUnit XML report here (for CI).",
+)
+@click.option("--traces", is_flag=True, help="Show witnesses of passing properties too.")
+@format_option
+def verify(
+    nets: tuple[str, ...],
+    selected: tuple[str, ...],
+    graph: str,
+    cycles: tuple[str, ...],
+    max_states: int,
+    time_budget: float | None,
+    junit_path: str | None,
+    traces: bool,
+    fmt: str,
+) -> None:
+    """Check the properties declared in net files (exit 0 all as expected, 1 not, 2 bad input).
+
+    Each property of a net's `properties:` block is checked on its graph (behaviour: the
+    stable markings with event-labelled cycles; plain: the P/T reachability graph); a property
+    whose verdict is not the expected one is shown with a shortest counterexample from the
+    initial marking. See docs/verification.md for the formula language.
+
+    \b
+    Examples:
+      smartloc verify nets/smart_localization.yaml
+      smartloc verify nets/*.yaml --junit reports/verify.xml
+      smartloc verify nets/smart_localization.yaml -p "AG (P12 -> P9)"
+      smartloc verify net.yaml --cycle "LocSucc|NotLocSucc,Obstacles|NotObstacles" --format json
+    """
+    behaviour = BehaviourOptions(cycles=cycles_from_patterns(cycles) if cycles else None)
+    options = VerifyOptions(behaviour=behaviour, max_states=max_states, time_budget=time_budget)
+    outcomes: list[NetOutcome] = []
+    for name in nets:
+        path = _resolve(name)
+        try:
+            report = verify_file(
+                path,
+                select=selected,
+                adhoc_graph="plain" if graph == "plain" else "behaviour",
+                options=options,
+            )
+        except UserError as exc:
+            outcomes.append(NetOutcome(str(path), error=exc))
+            if fmt == "text":
+                _print_error(str(path), exc)
+            continue
+        outcomes.append(NetOutcome(str(path), report=report))
+        if fmt == "text":
+            _print_report(report, traces)
+    if junit_path is not None:
+        written = write_junit(outcomes, junit_path)
+        if fmt == "text":
+            err_console().print(f"JUnit report: {written}", markup=False, highlight=False)
+    if fmt == "json":
+        emit_json(
+            {
+                "nets": [_outcome_json(o) for o in outcomes],
+                "passed": all(o.report is not None and o.report.passed for o in outcomes),
+            }
+        )
+    ctx = click.get_current_context()
+    if any(o.error is not None for o in outcomes):
+        ctx.exit(EXIT_USER_ERROR)
+    if any(o.report is not None and not o.report.passed for o in outcomes):
+        ctx.exit(EXIT_CHECK_FAILED)
+    ctx.exit(EXIT_OK)
