@@ -23,6 +23,9 @@ COMMANDS: dict[str, str] = {
     "plugins": "smartloc.cli.plugins_cmd:plugins",
     "run": "smartloc.cli.run_cmd:run",
     "conform": "smartloc.cli.conform_cmd:conform",
+    "plugins": "smartloc.cli.plugins_cmd:plugins",
+    "run": "smartloc.cli.run_cmd:run",
+    "conform": "smartloc.cli.conform_cmd:conform",
 }
 
 
