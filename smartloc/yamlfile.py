@@ -207,7 +207,7 @@ def _syntax_diagnostic(exc: yaml.YAMLError, filename: str | None) -> Diagnostic:
             file=filename,
             line=mark.line + 1 if mark is not None else None,
             column=mark.column + 1 if mark is not None else None,
-            hint=_syntax_hint(problem),
+            hint=_syntax_hint(f"{problem} {exc.context or ''}"),
         )
     return Diagnostic(message=f"YAML syntax error: {exc}", file=filename)
 
@@ -552,10 +552,12 @@ def validation_diagnostics(
         if len(items) > 1 and all(d for *_, d in items):
             expected = [m.partition(", got ")[0].removeprefix("expected ") for m, *_ in items]
             got = items[0][0].partition(", got ")[2]
-            unique = list(dict.fromkeys(expected))
+            unique = [e.partition(" (")[0] for e in dict.fromkeys(expected)]
             if got and all(m.startswith("expected ") for m, *_ in items):
-                text = "expected " + " or ".join(unique) + f", got {got}"
-                out.append(doc.located(Diagnostic(message=text, path=path)))
+                choices = ", ".join(unique[:-1]) + f", or {unique[-1]}"
+                text = f"expected {choices}, got {got}"
+                hint = "write one of the accepted kinds of value"
+                out.append(doc.located(Diagnostic(message=text, path=path, hint=hint)))
                 continue
         seen: set[str] = set()
         for message, hint, at_key, _ in items:

@@ -143,7 +143,7 @@ def test_union_errors_merged() -> None:
     (d,) = info.value.diagnostics
     assert d.path == ("options", "x")
     assert (d.line, d.column) == (3, 6)
-    assert d.message.startswith("expected a text string or an integer or true or false")
+    assert d.message.startswith("expected a text string, an integer, true or false, or a mapping")
     assert d.message.endswith(", got a list")
 
 

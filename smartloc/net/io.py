@@ -57,7 +57,7 @@ def load_net(path: str | Path, *, closure_checks: bool = True) -> Net:
         return load_net_yaml(path, closure_checks=closure_checks)
     from smartloc.net.pnml import load_pnml
 
-    net = load_pnml(path)
+    net = load_pnml(path, closure_checks=closure_checks)
     if not net.name:
         net = net.model_copy(update={"name": path.stem})
     return ensure_valid(net, str(path), closure_checks=closure_checks)

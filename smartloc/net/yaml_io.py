@@ -36,6 +36,9 @@ _TOP_LEVEL_HINT = (
     "a net file is a mapping starting with `format: 1`, then `places:` and `transitions:`"
 )
 
+#: Characters YAML reads as line breaks.
+_LINE_BREAKS = ("\n", "\r", "\x85", "\u2028", "\u2029")
+
 _ACTIONS = TypeAdapter(dict[str, dict[str, ActionValue]])
 
 
@@ -43,6 +46,9 @@ _ACTIONS = TypeAdapter(dict[str, dict[str, ActionValue]])
 
 
 _ARC_KEYS = frozenset(key for _, key in ARC_KINDS)
+
+#: Marks, among the ids of unusable elements, one whose id could not be read.
+_ANONYMOUS = "\x00anonymous"
 
 
 def _valid_items(
@@ -56,7 +62,8 @@ def _valid_items(
 
     Returns:
         The valid or repaired items, their indices in the raw list, the indices of the repaired
-        ones, and the ids of the items that could not be used at all.
+        ones, and the ids of the items that could not be used at all (``_ANONYMOUS`` for an
+        item without a readable id).
     """
     items: list[Any] = []
     indices: list[int] = []
@@ -83,6 +90,8 @@ def _valid_items(
                 pass
         if isinstance(item, Mapping) and isinstance(item.get("id"), str):
             bad_ids.add(item["id"])
+        else:
+            bad_ids.add(_ANONYMOUS)
     return items, indices, repaired, bad_ids
 
 
@@ -113,8 +122,9 @@ def _partial_checks(data: Mapping[str, Any], *, closure_checks: bool) -> list[Di
         path = list(d.path)
         if path == ["places"] and raw_places:
             continue  # places exist, they are just invalid (reported already)
-        if "unknown place" in d.message and path and path[-1] in bad_places:
-            continue  # the place exists but is invalid (reported already)
+        ids_hidden = _ANONYMOUS in bad_places or not isinstance(raw_places, list | None)
+        if "unknown place" in d.message and (ids_hidden or path[-1] in bad_places):
+            continue  # the place may exist but is invalid (reported already)
         if len(path) >= 2 and isinstance(path[1], int) and str(path[0]) in remap:
             path[1] = remap[str(path[0])][path[1]]
             if path[0] == "places" and path[1] in place_fixed and path[2:] != ["id"]:
@@ -195,35 +205,29 @@ def load_net_yaml(path: str | Path, *, closure_checks: bool = True) -> Net:
 
 
 def _scalar(value: Any) -> str:
-    """One scalar on one line: plain when possible, double-quoted with escapes otherwise."""
-    text = yaml.safe_dump(value, default_flow_style=True, width=math.inf, allow_unicode=True)
-    text = text.removesuffix("\n").removesuffix("\n...").rstrip("\n")
-    if "\n" in text:
+    """One scalar on one line, safe in block and flow context.
+
+    Plain or single-quoted when PyYAML chooses so; double-quoted with escapes for text holding
+    a line break (PyYAML's single-quoted style does not read back a NEL or LS character).
+    """
+    if isinstance(value, str) and any(c in value for c in _LINE_BREAKS):
         text = yaml.safe_dump(value, default_style='"', width=math.inf, allow_unicode=True)
-        text = text.rstrip("\n")
-    return text
+        return text.rstrip("\n")
+    text = yaml.safe_dump([value], default_flow_style=True, width=math.inf, allow_unicode=True)
+    return text.rstrip("\n")[1:-1]
 
 
-def _flow(value: Mapping[str, Any] | Sequence[Any]) -> str | None:
-    """A flow collection on one line, or ``None`` when it cannot be written on one line."""
-    text = yaml.safe_dump(
-        value, default_flow_style=True, width=math.inf, sort_keys=False, allow_unicode=True
-    ).rstrip("\n")
-    return None if "\n" in text else text
-
-
-def _block(value: Mapping[str, Any], indent: str) -> list[str]:
-    text = yaml.safe_dump(
-        value, default_flow_style=False, width=math.inf, sort_keys=False, allow_unicode=True
-    )
-    return [indent + line for line in text.rstrip("\n").split("\n")]
+def _flow(value: Any) -> str:
+    """A value, collections in flow style, on one line."""
+    if isinstance(value, Mapping):
+        return "{" + ", ".join(f"{_scalar(k)}: {_flow(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_flow(v) for v in value) + "]"
+    return _scalar(value)
 
 
 def _arcs(arcs: Mapping[str, int]) -> str:
-    flow = _flow(list(arcs)) if all(w == 1 for w in arcs.values()) else _flow(dict(arcs))
-    if flow is None:  # pragma: no cover - place ids contain no line breaks (check_net)
-        raise ValueError("arc place ids must fit on one line")
-    return flow
+    return _flow(list(arcs)) if all(w == 1 for w in arcs.values()) else _flow(dict(arcs))
 
 
 def _item(lines: list[str], fields: Sequence[tuple[str, str]]) -> None:
@@ -276,11 +280,7 @@ def dump_net_yaml(net: Net, *, schema: str | None = SCHEMA_URL) -> str:
     if net.actions:
         lines.append("actions:")
         for place, acts in net.actions.items():
-            flow = _flow(acts)
-            if flow is not None:
-                lines.append(f"  {_scalar(place)}: {flow}")
-            else:
-                lines.extend(_block({place: acts}, "  "))
+            lines.append(f"  {_scalar(place)}: {_flow(acts)}")
     if net.properties:
         lines.append("properties:")
         for prop in net.properties:

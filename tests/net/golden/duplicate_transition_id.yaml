@@ -1,0 +1,7 @@
+format: 1
+places:
+  - {id: P1, tokens: 1}
+  - {id: P2}
+transitions:
+  - {id: t1, event: Go, in: [P1], out: [P2]}
+  - {id: t1, event: Back, in: [P2], out: [P1]}

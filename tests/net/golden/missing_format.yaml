@@ -1,0 +1,5 @@
+name: no_format
+places:
+  - {id: P1, tokens: 1}
+transitions:
+  - {id: t1, event: Go, in: [P1]}

@@ -1,0 +1,7 @@
+format: 1
+places:
+  - {id: P1, tokens: 1}
+transitions:
+  - id: t1
+    event: Go
+    inhibit: {P1: -2}

@@ -1,0 +1,4 @@
+format: 1
+places: []
+---
+format: 1

@@ -1,0 +1,5 @@
+format: 2
+places:
+  - {id: P1, tokens: 1}
+transitions:
+  - {id: t1, event: Go, in: [P1]}
