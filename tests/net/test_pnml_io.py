@@ -328,6 +328,42 @@ def test_pipe_token_classes_inhibitor_arcs_and_capacity() -> None:
     assert (t.label, t.inputs, t.inhibit, t.outputs) == ("Go", {"p": 1}, {"q": 1}, {"q": 1})
 
 
+def test_pipe5_files_without_type_and_with_empty_values() -> None:
+    # PIPE 5 writes no net type, declares token classes, leaves empty places' values empty
+    # and omits the value of default-weight arcs.
+    data = b"""<?xml version="1.0" encoding="UTF-8"?>
+<pnml><net>
+  <token id="Default" enabled="true" red="0" green="0" blue="0"/>
+  <place id="A"><name><value>A</value></name><capacity><value>0</value></capacity>
+    <initialMarking><graphics><offset x="0.0" y="0.0"/></graphics><value></value></initialMarking>
+  </place>
+  <place id="B"><name><value>B</value></name>
+    <initialMarking><value>Default,3</value></initialMarking></place>
+  <transition id="T0"><name><value>T0</value></name><timed><value>false</value></timed>
+    <priority><value>1</value></priority></transition>
+  <arc id="B TO T0" source="B" target="T0"><type value="normal"/></arc>
+  <arc id="A TO T0" source="A" target="T0"><inscription><graphics/></inscription>
+    <type value="inhibitor"/></arc>
+  <arc id="T0 TO A" source="T0" target="A"><inscription><value>Default,2</value></inscription>
+    <type value="normal"/></arc>
+</net></pnml>"""
+    doc = parse_pnml(data, "pipe5.xml")
+    assert doc.dialect == "pipe"
+    assert not [w for w in doc.warnings if "ignored" in w.message]
+    net = doc.net
+    assert net.initial_tokens() == {"B": 3}
+    t = net.transition("T0")
+    assert (t.inputs, t.inhibit, t.outputs) == ({"B": 1}, {"A": 1}, {"A": 2})
+
+
+def test_empty_marking_is_an_error_outside_pipe() -> None:
+    body = (
+        '<page id="g">\n<place id="p"><initialMarking><text></text></initialMarking></place></page>'
+    )
+    (diag,) = _error(_doc(body)).diagnostics
+    assert diag.message == "initialMarking of place 'p' is empty"
+
+
 def test_pipe_coloured_tokens_are_refused() -> None:
     data = b"""<pnml><net id="n" type="P/T net"><place id="p">
       <initialMarking><value>Default,1,Red,2</value></initialMarking></place></net></pnml>"""

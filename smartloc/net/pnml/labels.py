@@ -67,6 +67,7 @@ def read_count(
     minimum: int,
     default: int,
     filename: str,
+    empty_is_default: bool = False,
 ) -> int | Diagnostic:
     """Read an integer label such as ``initialMarking`` or ``inscription``.
 
@@ -82,6 +83,8 @@ def read_count(
         minimum: The smallest valid value.
         default: The value when the label is absent.
         filename: The file name, for the message.
+        empty_is_default: Read a label without a value, or with an empty one, as ``default``
+            (PIPE writes ``<value></value>`` for an empty place and omits default weights).
 
     Returns:
         The count, or a located :class:`Diagnostic` when it cannot be read.
@@ -92,6 +95,8 @@ def read_count(
     value_node = label.find("text")
     if value_node is None:
         value_node = label.find("value")
+    if empty_is_default and (value_node is None or not value_node.text.strip()):
+        return default
     if value_node is None:
         if label.children or not label.text.strip():
             return Diagnostic(

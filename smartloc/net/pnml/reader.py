@@ -104,6 +104,8 @@ class _Reader:
         self.filename = filename
         self.errors: list[Diagnostic] = []
         self.warnings: list[Diagnostic] = []
+        #: PIPE conventions: an empty marking means 0, an arc without a value weighs 1.
+        self.empty_is_default = False
 
     # ----------------------------------------------------------------- diagnostics
     def error(
@@ -166,6 +168,8 @@ class _Reader:
 
     def dialect(self, net: XmlNode) -> Dialect:
         net_type = net.attrib.get("type")
+        if net_type is None and net.find("token") is not None:
+            return "pipe"  # PIPE 5 writes no type, but declares its token classes
         if net_type is None:
             self.error(
                 net,
@@ -220,6 +224,8 @@ class _Reader:
             tool = child.attrib.get("tool", "")
             if tool != ext.TOOL:
                 out.foreign_tools[tool] = out.foreign_tools.get(tool, 0) + 1
+        elif tag == "token" and self.empty_is_default:
+            pass  # PIPE token classes; a marking using a second class is refused later
         elif tag not in _IGNORED_TAGS:
             out.ignored[tag] = out.ignored.get(tag, 0) + 1
         self.count_foreign(child, out)
@@ -398,6 +404,7 @@ def parse_pnml(
             raise reader.fail()
     net_xml = reader.choose_net(root, net_id)
     dialect = reader.dialect(net_xml)
+    reader.empty_is_default = dialect == "pipe"
     the_net_id = net_xml.attrib.get("id", "").strip()
     reader.warn(
         net_xml,
@@ -516,6 +523,7 @@ def _read_place(
         minimum=0,
         default=0,
         filename=reader.filename,
+        empty_is_default=reader.empty_is_default,
     )
     if isinstance(tokens, Diagnostic):
         reader.errors.append(tokens)
@@ -531,6 +539,7 @@ def _read_place(
             minimum=0,
             default=0,
             filename=reader.filename,
+            empty_is_default=True,
         )
         if isinstance(pipe_capacity, Diagnostic):
             reader.errors.append(pipe_capacity)
@@ -598,6 +607,7 @@ def _read_arc(
         minimum=1,
         default=1,
         filename=reader.filename,
+        empty_is_default=reader.empty_is_default,
     )
     if isinstance(weight, Diagnostic):
         reader.errors.append(weight)
