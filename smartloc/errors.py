@@ -211,26 +211,30 @@ class UnboundedNetError(UserError):
     """The net is unbounded, so its reachability graph is infinite.
 
     Attributes:
-        witnesses: One ``(place, prefix, pump)`` per unbounded place: firing ``prefix`` (from
-            the initial marking) and then ``pump`` any number of times adds tokens to
-            ``place`` each round (transition ids).
+        witnesses: One ``(place, prefix, pump, exact)`` per unbounded place: firing ``prefix``
+            (from the initial marking) and then ``pump`` over and over adds tokens to
+            ``place`` each round (transition ids). When ``exact`` is False the sequence needs
+            tokens that earlier witnesses pump: repeat those pumps enough times first.
     """
 
     def __init__(
-        self, witnesses: Sequence[tuple[str, Sequence[str], Sequence[str]]], net: str = ""
+        self,
+        witnesses: Sequence[tuple[str, Sequence[str], Sequence[str], bool]],
+        net: str = "",
     ) -> None:
-        self.witnesses: tuple[tuple[str, tuple[str, ...], tuple[str, ...]], ...] = tuple(
-            (p, tuple(pre), tuple(pump)) for p, pre, pump in witnesses
+        self.witnesses: tuple[tuple[str, tuple[str, ...], tuple[str, ...], bool], ...] = tuple(
+            (p, tuple(pre), tuple(pump), bool(exact)) for p, pre, pump, exact in witnesses
         )
-        places = ", ".join(p for p, _, _ in self.witnesses)
+        places = ", ".join(w[0] for w in self.witnesses)
         lines = [
             f"net {net + ' ' if net else ''}is unbounded (Karp-Miller coverability): places"
             f" {places} can grow without limit, so the reachability graph is infinite;"
             " add capacities or the missing consuming arcs"
         ]
-        for p, pre, pump in self.witnesses:
+        for p, pre, pump, exact in self.witnesses:
             lines.append(
                 f"  {p}: fire [{' '.join(pre)}] then repeat [{' '.join(pump)}]"
+                + ("" if exact else " (after repeating the pumps above often enough)")
             )
         super().__init__("\n".join(lines))
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit
 
 from smartloc.errors import AnalysisLimitError
 from smartloc.net.compiled import CompiledNet
@@ -89,21 +90,41 @@ def _normalise_rows(rows: IntArray) -> IntArray:
     return out
 
 
+@njit(cache=True)
+def _non_minimal(bitsets: np.ndarray, order: np.ndarray, size: np.ndarray) -> np.ndarray:
+    """Rows whose support bitset contains another row's (or duplicates an earlier one)."""
+    n, words = bitsets.shape
+    drop = np.zeros(n, dtype=np.bool_)
+    for ia in range(n):
+        a = order[ia]
+        for ib in range(ia):  # rows sorted by support size: only smaller or equal ones
+            b = order[ib]
+            if drop[b]:
+                continue
+            subset = True
+            for w in range(words):
+                if bitsets[b, w] & ~bitsets[a, w]:
+                    subset = False
+                    break
+            if subset and (size[b] < size[a] or b != a):
+                drop[a] = True
+                break
+    return drop
+
+
 def _minimal_supports(rows: IntArray, n_cols: int) -> IntArray:
     """Drop rows whose support (in the identity part) contains another row's support."""
     if rows.shape[0] <= 1:
         return rows
-    supp = (rows[:, n_cols:] != 0).astype(np.int32)
-    # Remove exact duplicates of support first (keep the first).
-    _, first = np.unique(supp, axis=0, return_index=True)
-    first.sort()
-    rows, supp = rows[first], supp[first]
-    size = supp.sum(axis=1)
-    inter = supp @ supp.T  # |supp a & supp b|
-    contains = inter == size[None, :]  # contains[a, b]: supp b is a subset of supp a
-    np.fill_diagonal(contains, False)
-    keep = ~contains.any(axis=1)
-    out: IntArray = rows[keep]
+    supp = rows[:, n_cols:] != 0
+    n_words = max(1, (supp.shape[1] + 63) // 64)
+    padded = np.zeros((supp.shape[0], n_words * 64), dtype=np.bool_)
+    padded[:, : supp.shape[1]] = supp
+    bits = np.packbits(padded.reshape(supp.shape[0], n_words, 64), axis=2, bitorder="little")
+    bitsets = np.ascontiguousarray(bits).view(np.uint64).reshape(supp.shape[0], n_words)
+    size = supp.sum(axis=1).astype(np.int64)
+    order = np.argsort(size, kind="stable").astype(np.int64)
+    out: IntArray = rows[~_non_minimal(bitsets, order, size)]
     return out
 
 

@@ -460,7 +460,7 @@ def explore(
         place = result
         if bits[place] >= _MAX_FIELD_BITS:
             raise UnboundedNetError(
-                [(cnet.places[place], (), ())],
+                [(cnet.places[place], (), (), False)],
                 net=cnet.net.name,
             )
         bits[place] = min(_MAX_FIELD_BITS, 2 * bits[place])
@@ -474,7 +474,7 @@ def _bounds_from_coverability(
     km = karp_miller(cnet, time_budget=time_budget)
     if km.unbounded_places:
         raise UnboundedNetError(
-            [(w.place, w.prefix_names, w.pump_names) for w in km.witnesses()],
+            [(w.place, w.prefix_names, w.pump_names, w.exact) for w in km.witnesses()],
             net=cnet.net.name,
         )
     if not km.complete:

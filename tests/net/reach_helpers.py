@@ -51,45 +51,33 @@ def graph_sets(graph: Any) -> tuple[set[tuple[int, ...]], list[Edge]]:
 
 
 def snakes_markings(cnet: CompiledNet) -> set[tuple[int, ...]]:
-    """Reachable markings computed by SNAKES's StateGraph (plain P/T arcs and read arcs only)."""
-    from snakes.nets import MultiArc, PetriNet, Place, StateGraph, Test, Transition, Value, dot
+    """Reachable markings computed by SNAKES's StateGraph on ``to_snakes(cnet.net)``.
 
-    net = PetriNet("n")
-    for p, n in zip(cnet.places, cnet.initial, strict=True):
-        net.add_place(Place(p, [dot] * int(n)))
+    SNAKES finds no mode for a transition without input arcs, so the nets given here must
+    give every transition an input, read or inhibitor arc.
+    """
+    from snakes.nets import StateGraph
 
-    def arc(k: int) -> Any:
-        return Value(dot) if k == 1 else MultiArc([Value(dot)] * k)
+    from smartloc.net.snakes_bridge import snakes_marking, to_snakes
 
-    for ti, t in enumerate(cnet.transitions):
-        net.add_transition(Transition(t))
-        for pi, p in enumerate(cnet.places):
-            pre, post, read = (int(a[ti, pi]) for a in (cnet.pre, cnet.post, cnet.read))
-            if int(cnet.inhibit[ti, pi]):
-                raise ValueError("inhibitor arcs are not converted")
-            if pre and read > pre:
-                raise ValueError("a read arc above an input arc on one place is not converted")
-            if pre:
-                net.add_input(p, t, arc(pre))
-            elif read:
-                net.add_input(p, t, Test(arc(read)))
-            if post:
-                net.add_output(p, t, arc(post))
-    sg = StateGraph(net)
+    sg = StateGraph(to_snakes(cnet.net))
     sg.build()
     out = set()
     for state in sg:
         sg.goto(state)
-        marking = sg.net.get_marking()
-        out.add(tuple(len(marking[p]) if p in marking else 0 for p in cnet.places))
+        out.add(snakes_marking(sg.net, cnet.places))
     return out
 
 
 @st.composite
 def random_nets(
-    draw: st.DrawFn, *, extensions: bool = True, capacities: bool = True
+    draw: st.DrawFn, *, extensions: bool = True, capacities: bool = True, inputs: bool = False
 ) -> CompiledNet:
-    """Small random nets; with ``capacities`` every place has a capacity (so it is bounded)."""
+    """Small random nets.
+
+    With ``capacities`` every place has a capacity (so the net is bounded); with ``inputs``
+    every transition has an input arc (SNAKES's StateGraph needs one).
+    """
     n_p = draw(st.integers(1, 5))
     n_t = draw(st.integers(1, 5))
     names = [f"p{i}" for i in range(n_p)]
@@ -114,5 +102,7 @@ def random_nets(
                 arcs["read"][name] = draw(st.integers(1, 2))
             if extensions and capacities and draw(st.integers(0, 5)) == 0:
                 arcs["inhibit"][name] = draw(st.integers(1, 2))
+        if inputs and not arcs["in"]:
+            arcs["in"][draw(st.sampled_from(names))] = 1
         transitions.append({"id": f"t{i}", **{k: v for k, v in arcs.items() if v}})
     return make_net(places, transitions)

@@ -2,9 +2,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 
-from smartloc.errors import TransitionNotEnabledError, UnboundedNetError
+from smartloc.errors import UnboundedNetError
 from smartloc.net import engine
 from smartloc.net.compiled import CompiledNet
 from smartloc.net.reachability import PackedLayout, ProgressInfo, explore
@@ -171,19 +171,26 @@ def test_random_nets_with_extensions_match_the_engine(cnet: CompiledNet) -> None
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(random_nets(extensions=False, capacities=False))
+@given(random_nets(inputs=True))
+def test_random_nets_with_extensions_match_snakes_state_graph(cnet: CompiledNet) -> None:
+    g = explore(cnet)
+    assert graph_sets(g)[0] == snakes_markings(cnet)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(random_nets(extensions=False, capacities=False, inputs=True))
 def test_random_plain_nets_match_snakes_state_graph(cnet: CompiledNet) -> None:
     try:
         g = explore(cnet)
     except UnboundedNetError as exc:
+        event("unbounded")
         # Check the witness: prefix then the pump, fired on the engine, grows the place.
-        for place, prefix, pump in exc.witnesses:
-            m = engine.initial_marking(cnet)
-            try:
-                for t in prefix:
-                    m = engine.fire(cnet, m, t)
-            except TransitionNotEnabledError:  # an inexact prefix needs earlier pumps first
+        for place, prefix, pump, exact in exc.witnesses:
+            if not exact:
                 continue
+            m = engine.initial_marking(cnet)
+            for t in prefix:
+                m = engine.fire(cnet, m, t)
             p = cnet.place_index[place]
             before = m[p]
             for _ in range(3):
@@ -191,4 +198,5 @@ def test_random_plain_nets_match_snakes_state_graph(cnet: CompiledNet) -> None:
                     m = engine.fire(cnet, m, t)
             assert m[p] >= before + 3
         return
+    event("bounded")
     assert graph_sets(g)[0] == snakes_markings(cnet)
