@@ -36,6 +36,11 @@ def _resolve(name: str) -> Path:
     return bundled if bundled is not None else path
 
 
+def _noun(graph: str, n: int) -> str:
+    word = "stable marking" if graph == "behaviour" else "state"
+    return word if n == 1 else word + "s"
+
+
 def _status(result: PropertyResult) -> Text:
     if not result.conclusive:
         return Text("inconclusive", style="bold yellow")
@@ -47,8 +52,7 @@ def _status(result: PropertyResult) -> Text:
 def _print_report(report: NetReport, show_traces: bool) -> None:
     console = out_console()
     sizes = ", ".join(
-        f"{g.states} {'stable markings' if k == 'behaviour' else 'states'} ({k}"
-        f"{'' if g.complete else ', truncated'})"
+        f"{g.states} {_noun(k, g.states)} ({k}{'' if g.complete else ', truncated'})"
         for k, g in report.graphs.items()
     )
     console.print(Text.assemble((report.file or report.net, "bold"), f": {sizes or 'no graph'}"))

@@ -6,6 +6,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from smartloc.errors import LivelockError
+from smartloc.net.behaviour_graph import BehaviourOptions, build_behaviour_graph
+from smartloc.net.compiled import CompiledNet, compile_net
 from smartloc.net.ctl import Checker, StateSpace, parse_formula
 from smartloc.net.ctl.ast import (
     BinBool,
@@ -20,6 +23,8 @@ from smartloc.net.ctl.ast import (
     Unary,
     Until,
 )
+from smartloc.net.engine import is_stable, run_cycle
+from smartloc.net.model import Net
 from tests.net.ctl_helpers import kripke, naive_sat
 
 PROPS = ("p", "q", "r")
@@ -161,3 +166,54 @@ def test_ag_counterexample_is_shortest(space: StateSpace) -> None:
         frontier = nxt
     best = min(d for s, d in dist.items() if space.markings[s, 1] == 1)
     assert len(ex.path.edges) == best
+
+
+# ---------------------------------------------------------------------- behaviour graph
+@st.composite
+def random_nets(draw: st.DrawFn) -> CompiledNet:
+    n_p = draw(st.integers(1, 4))
+    places = [{"id": f"p{i}", "tokens": draw(st.integers(0, 2)), "capacity": 3} for i in range(n_p)]
+    ids = [f"p{i}" for i in range(n_p)]
+    transitions = []
+    for j in range(draw(st.integers(1, 5))):
+        t: dict[str, object] = {"id": f"t{j}", "priority": draw(st.integers(0, 1))}
+        for key in ("in", "out", "read", "inhibit"):
+            chosen = draw(st.lists(st.sampled_from(ids), unique=True, max_size=2))
+            if chosen:
+                t[key] = {p: draw(st.integers(1, 2)) for p in chosen}
+        event = draw(st.sampled_from([None, None, "a", "b"]))
+        if event is not None:
+            t["event"] = event
+        if "in" not in t and "out" not in t:
+            t["in"] = {ids[0]: 1}
+        transitions.append(t)
+    net = Net.model_validate({"format": 1, "places": places, "transitions": transitions})
+    return compile_net(net)
+
+
+@settings(max_examples=150, deadline=None)
+@given(random_nets())
+def test_behaviour_graph_holds_only_stable_markings(cnet: CompiledNet) -> None:
+    opts = BehaviourOptions(closure_bound=60, max_states=200)
+    g = build_behaviour_graph(cnet, opts)
+    for m in g.states:
+        assert is_stable(cnet, m)
+    # The runtime's deterministic cycle is always one of the graph's edges.
+    livelocked = {(ll.state, ll.events) for ll in g.livelocks}
+    for s, m in enumerate(g.states):
+        for ci, events in enumerate(g.cycles):
+            if (s, events) in livelocked:
+                continue
+            try:
+                step = run_cycle(cnet, m, events, bound=60)
+            except LivelockError:
+                continue  # the graph may find the livelock on another tie branch first
+            targets = {
+                int(g.edge_dst[e]): g.edge_fired[e]
+                for e in range(g.n_edges)
+                if int(g.edge_src[e]) == s and int(g.edge_cycle[e]) == ci
+            }
+            if step.marking in g.states:
+                assert g.states.index(step.marking) in targets
+            else:
+                assert not g.complete
