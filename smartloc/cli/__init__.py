@@ -17,6 +17,7 @@ __all__ = ["main"]
 COMMANDS: dict[str, str] = {
     "net": "smartloc.cli.net_cmds:net",
     "bench": "smartloc.cli.bench_cmds:bench",
+    "schema": "smartloc.cli.schema_cmd:schema",
     "verify": "smartloc.cli.verify_cmd:verify",
     "analyze": "smartloc.cli.analyze_cmd:analyze",
     "log": "smartloc.cli.log_cmds:log",

@@ -6,14 +6,15 @@ so a PNML file gets the same semantic errors as a YAML one.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
-from smartloc.errors import NetFileError
+from smartloc.errors import NetFileError, OutputFileError
 from smartloc.net.model import Net
 from smartloc.net.validate import ensure_valid
 from smartloc.net.yaml_io import dump_net_yaml, load_net_yaml
 
-__all__ = ["NET_SUFFIXES", "load_net", "save_net"]
+__all__ = ["NET_SUFFIXES", "load_net", "save_net", "write_text_atomic"]
 
 #: File suffixes read and written, and their format.
 NET_SUFFIXES: dict[str, str] = {".yaml": "yaml", ".yml": "yaml", ".pnml": "pnml", ".xml": "pnml"}
@@ -74,7 +75,8 @@ def save_net(net: Net, path: str | Path) -> Path:
         The path written.
 
     Raises:
-        NetFileError: Unknown suffix, or the file cannot be written.
+        NetFileError: Unknown suffix.
+        OutputFileError: The file cannot be written (an existing file is left unchanged).
     """
     path = Path(path)
     if _format_of(path) == "yaml":
@@ -83,12 +85,23 @@ def save_net(net: Net, path: str | Path) -> Path:
         from smartloc.net.pnml.writer import dump_pnml
 
         text = dump_pnml(net)
-    try:
-        path.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise NetFileError.single(
-            f"cannot write the file: {exc.strerror}",
-            file=str(path),
-            hint="check that the folder exists and is writable",
-        ) from None
+    write_text_atomic(path, text)
     return path
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write a text file through a temporary file and a rename, so it is never half written.
+
+    Raises:
+        OutputFileError: The file cannot be written (nothing on disk is changed).
+    """
+    tmp = path.with_name(f".{path.name}.smartloc-tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OutputFileError(
+            f"{path}: cannot write the file: {exc.strerror}; check that the folder exists"
+            " and is writable"
+        ) from None

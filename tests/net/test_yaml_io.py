@@ -7,7 +7,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from smartloc.errors import NetFileError
+from smartloc.errors import NetFileError, OutputFileError
 from smartloc.net.io import load_net, save_net
 from smartloc.net.model import Net
 from smartloc.net.validate import check_net
@@ -132,7 +132,7 @@ def test_pnml_gets_the_semantic_checks(tmp_path: Path) -> None:
 
 def test_save_into_missing_folder(tmp_path: Path) -> None:
     net = load_net_yaml(GOLDEN / "valid_minimal.yaml")
-    with pytest.raises(NetFileError, match="cannot write the file"):
+    with pytest.raises(OutputFileError, match="cannot write the file"):
         save_net(net, tmp_path / "no" / "such.yaml")
 
 
