@@ -43,7 +43,7 @@ def _read(
     return net, (doc.dialect, doc.dialect_name), list(doc.warnings)
 
 
-def _render(net: Net, fmt: str) -> str:
+def _render(net: Net, fmt: str, dialect: str) -> str:
     if fmt == "yaml":
         from smartloc.net.yaml_io import dump_net_yaml
 
@@ -51,7 +51,7 @@ def _render(net: Net, fmt: str) -> str:
     from smartloc.net.pnml import dump_pnml
 
     try:
-        return dump_pnml(net)
+        return dump_pnml(net, dialect="pipe" if dialect == "pipe" else "pnml-ptnet")
     except ValueError as exc:
         raise OutputFileError(f"cannot write the net as PNML: {exc}") from None
 
@@ -77,8 +77,20 @@ def _write(target: Path, text: str) -> None:
     help="Skip the closure checks (for plain P/T nets from other tools whose unlabelled"
     " transitions are not meant as immediate).",
 )
+@click.option(
+    "--dialect",
+    "write_dialect",
+    type=click.Choice(["pnml-ptnet", "pipe"]),
+    default="pnml-ptnet",
+    show_default=True,
+    help="PNML flavour to write: the standard grammar with smartloc extensions (lossless),"
+    " or PIPE's dialect (a P/T view for the PIPE editor; events, actions and properties are"
+    " dropped and listed).",
+)
 @format_option
-def convert(source: Path, target: Path, force: bool, plain_pt: bool, fmt: str) -> None:
+def convert(
+    source: Path, target: Path, force: bool, plain_pt: bool, write_dialect: str, fmt: str
+) -> None:
     """Convert a net file between YAML and PNML, chosen by the file suffixes.
 
     PNML input may be standard PNML, PIPE or Jarp; the dialect read is reported. PNML output
@@ -90,9 +102,12 @@ def convert(source: Path, target: Path, force: bool, plain_pt: bool, fmt: str) -
       smartloc net convert nets/smart_localization.yaml nets/smart_localization.pnml --force
       smartloc net convert philosophers_pipe.xml philosophers.yaml
       smartloc net convert model.pnml model.yaml --plain-pt --format json
+      smartloc net convert nets/smart_localization.yaml sl_pipe.xml --dialect pipe
     """
     source_fmt = _format_of(source, "input")
     target_fmt = _format_of(target, "output")
+    if write_dialect == "pipe" and target_fmt != "pnml":
+        raise OutputFileError("--dialect pipe needs a PNML target (*.pnml or *.xml)")
     if target.exists() and not force:
         raise OutputFileError(
             f"{target} exists; not overwritten (nothing was written). Use --force to replace"
@@ -101,7 +116,12 @@ def convert(source: Path, target: Path, force: bool, plain_pt: bool, fmt: str) -
     if target.exists() and target.is_dir():
         raise OutputFileError(f"{target} is a folder; give a file name")
     net, dialect, warnings = _read(source, source_fmt, not plain_pt)
-    text = _render(net, target_fmt)
+    text = _render(net, target_fmt, write_dialect)
+    losses: list[str] = []
+    if write_dialect == "pipe":
+        from smartloc.net.pnml import pipe_losses
+
+        losses = pipe_losses(net)
     if not target.parent.is_dir():
         raise OutputFileError(f"{target}: the folder {target.parent} does not exist")
     _write(target, text)
@@ -113,6 +133,8 @@ def convert(source: Path, target: Path, force: bool, plain_pt: bool, fmt: str) -
         "dialect": dialect[0] if dialect else None,
         "target": str(target),
         "target_format": target_fmt,
+        "target_dialect": write_dialect if target_fmt == "pnml" else None,
+        "dropped": losses,
         "net": net.name,
         "places": len(net.places),
         "transitions": len(net.transitions),
@@ -124,14 +146,17 @@ def convert(source: Path, target: Path, force: bool, plain_pt: bool, fmt: str) -
         emit_json(summary)
         return
     console = out_console()
+    written_as = f"pnml, dialect {write_dialect}" if target_fmt == "pnml" else "yaml"
     read_as = f" as {dialect[1]} (dialect {dialect[0]})" if dialect else ""
     console.print(f"read {source}{read_as}", markup=False)
     console.print(
-        f"wrote {target} ({target_fmt}): net {net.name!r}, {len(net.places)} places,"
+        f"wrote {target} ({written_as}): net {net.name!r}, {len(net.places)} places,"
         f" {len(net.transitions)} transitions, {n_arcs} arcs",
         markup=False,
     )
     notes = err_console()
+    for loss in losses:
+        notes.print(f"note: PIPE export: {loss}", markup=False)
     for w in warnings:
         if w.message.startswith("read as "):
             continue

@@ -95,3 +95,16 @@ def test_help_has_an_example() -> None:
     result = CliRunner().invoke(main, ["net", "convert", "--help"])
     assert result.exit_code == 0
     assert "smartloc net convert nets/smart_localization.yaml" in result.output
+
+
+def test_pipe_export_lists_what_pipe_cannot_show(tmp_path: Path) -> None:
+    target = tmp_path / "sl_pipe.xml"
+    code, out, _ = _run(str(SHIPPED), str(target), "--dialect", "pipe", "--format", "json")
+    assert code == 0, out
+    summary = json.loads(out)
+    assert summary["target_dialect"] == "pipe"
+    assert any("event labels dropped" in d for d in summary["dropped"])
+    text = target.read_text(encoding="utf-8")
+    assert 'type="P/T net"' in text and "<text>" not in text
+    code, _, err = _run(str(SHIPPED), str(tmp_path / "x.yaml"), "--dialect", "pipe")
+    assert code == 2 and "--dialect pipe needs a PNML target" in err

@@ -11,63 +11,22 @@ from __future__ import annotations
 
 import os
 import re
-from collections import deque
 from pathlib import Path
+from typing import Literal
 
 from smartloc.net.model import ActionValue, Net
 from smartloc.net.pnml import extensions as ext
+from smartloc.net.pnml.layout import layout
+from smartloc.net.pnml.pipe_writer import dump_pipe
 from smartloc.net.pnml.reader import PNML_NAMESPACE, PTNET_TYPE
 
-__all__ = ["dump_pnml", "layout", "save_pnml"]
+__all__ = ["WRITE_DIALECTS", "WriteDialect", "dump_pnml", "save_pnml"]
 
-_X0, _Y0, _DX, _DY = 60, 60, 120, 80
+#: The dialects :func:`dump_pnml` writes.
+WriteDialect = Literal["pnml-ptnet", "pipe"]
+WRITE_DIALECTS: tuple[WriteDialect, ...] = ("pnml-ptnet", "pipe")
+
 _NCNAME_BAD = re.compile(r"[^A-Za-z0-9_.\-]")
-
-
-def layout(net: Net) -> dict[str, tuple[int, int]]:
-    """A simple layered layout: ``node id -> (x, y)`` in PNML pixels.
-
-    Nodes are placed in columns by breadth-first distance from the initially marked places (then
-    from any node not reached yet, in file order), places and transitions alternating; within a
-    column, in file order. Deterministic, so the written file is stable.
-
-    Args:
-        net: The net.
-
-    Returns:
-        The position of every place and transition.
-    """
-    succ: dict[str, list[str]] = {node: [] for node in (*net.place_ids, *net.transition_ids)}
-    for t in net.transitions:
-        for kind, place, _weight in t.arcs():
-            if kind == "out":
-                succ[t.id].append(place)
-            elif place in succ:
-                succ[place].append(t.id)
-    layer: dict[str, int] = {}
-    sources = [p.id for p in net.places if p.tokens]
-    for start in [*sources, *succ]:
-        if start in layer:
-            continue
-        # The marked places start together in column 0; later components also start there.
-        batch = sources if start in sources else [start]
-        queue = deque(batch)
-        for node in batch:
-            layer[node] = 0
-        while queue:
-            node = queue.popleft()
-            for nxt in succ[node]:
-                if nxt not in layer:
-                    layer[nxt] = layer[node] + 1
-                    queue.append(nxt)
-    rows: dict[int, int] = {}
-    out: dict[str, tuple[int, int]] = {}
-    for node in succ:
-        column = layer[node]
-        row = rows.get(column, 0)
-        rows[column] = row + 1
-        out[node] = (_X0 + _DX * column, _Y0 + _DY * row)
-    return out
 
 
 def _unique_id(wanted: str, taken: set[str]) -> str:
@@ -88,18 +47,24 @@ def _name_lines(label: str, indent: str) -> list[str]:
     return [f"{indent}<name><text>{ext.xml_text(label)}</text></name>"]
 
 
-def dump_pnml(net: Net) -> str:
-    """The net as a PNML document (standard P/T grammar plus smartloc blocks).
+def dump_pnml(net: Net, *, dialect: WriteDialect = "pnml-ptnet") -> str:
+    """The net as a PNML document.
 
     Args:
         net: The net to write.
+        dialect: ``pnml-ptnet`` (default): the standard P/T grammar plus smartloc blocks, read
+            back to an equal net. ``pipe``: PIPE's dialect, a lossy view for PIPE's editor
+            (see :mod:`smartloc.net.pnml.pipe_writer` and :func:`~.pipe_losses`).
 
     Returns:
         The XML text (UTF-8 declared), ending with a newline.
 
     Raises:
-        ValueError: An action option cannot be written as JSON (e.g. a date or NaN).
+        ValueError: A text holds a character XML cannot represent, or an action option cannot
+            be written as JSON (e.g. a date or NaN).
     """
+    if dialect == "pipe":
+        return dump_pipe(net)
     taken = {*net.place_ids, *net.transition_ids}
     net_id = _unique_id(net.name or "net", taken)
     page_id = _unique_id("page0", taken)
@@ -149,7 +114,7 @@ def dump_pnml(net: Net) -> str:
     return "\n".join(lines)
 
 
-def save_pnml(net: Net, path: str | Path) -> None:
+def save_pnml(net: Net, path: str | Path, *, dialect: WriteDialect = "pnml-ptnet") -> None:
     """Write the net to a PNML file (UTF-8), replacing it atomically when it exists.
 
     The text goes to a temporary file beside ``path`` first, so an error while writing never
@@ -158,9 +123,10 @@ def save_pnml(net: Net, path: str | Path) -> None:
     Args:
         net: The net.
         path: The target file.
+        dialect: See :func:`dump_pnml`.
     """
     target = Path(path)
-    text = dump_pnml(net)
+    text = dump_pnml(net, dialect=dialect)
     tmp = target.with_name(f".{target.name}.tmp")
     tmp.write_text(text, encoding="utf-8")
     os.replace(tmp, target)
