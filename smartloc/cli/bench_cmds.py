@@ -9,7 +9,9 @@ from smartloc.cli._common import LazyGroup
 __all__ = ["bench"]
 
 #: Benchmarks: name -> "module:attribute" of a click command.
-BENCHMARKS: dict[str, str] = {}
+BENCHMARKS: dict[str, str] = {
+    "cycle": "smartloc.bench.cycle:command",
+}
 
 
 @click.group(cls=LazyGroup, lazy_commands=BENCHMARKS)

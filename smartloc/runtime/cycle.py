@@ -16,6 +16,7 @@ behaviour, observer and source-command failures are recorded. The run goes on.
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -51,7 +52,7 @@ from smartloc.runtime.faults import (
     guarded,
 )
 from smartloc.runtime.record import CycleRecord, RunHeader, RunWriter, file_sha256
-from smartloc.se2 import Pose2D, between, compose
+from smartloc.se2 import Pose2D
 from smartloc.sources import ClosedLoopSource, Frame, InputSource, MotionCommand
 
 __all__ = ["RunResult", "Runtime", "RuntimeControl"]
@@ -128,6 +129,23 @@ class RunResult:
     marking: Mapping[str, int]
     seconds: float
     records: tuple[CycleRecord, ...] = ()
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _compose(a: Pose2D, b: Pose2D) -> Pose2D:
+    """``a ⊕ b`` for single poses in plain floats (the cycle's hot path; see smartloc.se2)."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return Pose2D(a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], _wrap(a[2] + b[2]))
+
+
+def _between(a: Pose2D, b: Pose2D) -> Pose2D:
+    """``a⁻¹ ⊕ b`` for single poses in plain floats."""
+    c, s = math.cos(a[2]), math.sin(a[2])
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return Pose2D(c * dx + s * dy, -s * dx + c * dy, _wrap(b[2] - a[2]))
 
 
 def _checked_estimate(part: _Part) -> Estimate:
@@ -357,9 +375,7 @@ class Runtime:
         self._observe("smartloc_cycle_start", cycle=cycle, frame=frame)
 
         motion = (
-            _ZERO
-            if self._prev_odometry is None
-            else Pose2D.from_array(between(self._prev_odometry, frame.odometry))
+            _ZERO if self._prev_odometry is None else _between(self._prev_odometry, frame.odometry)
         )
         self._prev_odometry = frame.odometry
         for part in self.localizers:
@@ -393,9 +409,7 @@ class Runtime:
             if name != self.loaded.primary:
                 for key, value in est.figures.items():
                     figures[f"{name}.{key}"] = value
-        predicted = (
-            None if self._last_pose is None else Pose2D.from_array(compose(self._last_pose, motion))
-        )
+        predicted = None if self._last_pose is None else _compose(self._last_pose, motion)
         products: dict[str, object] = {}
         prev_marking = self.marking_dict()
         monitor_failed = False

@@ -152,19 +152,22 @@ def check_estimate(value: Any, who: str) -> Estimate:
     if not isinstance(value, Estimate):
         raise PluginOutputError(f"{who}: estimate() returned {type(value).__name__}, not Estimate")
     try:
-        pose = np.asarray(value.pose, dtype=np.float64)
+        pose = [float(v) for v in value.pose]
     except (TypeError, ValueError) as exc:
         raise PluginOutputError(f"{who}: pose is not numeric: {value.pose!r}") from exc
-    if pose.shape != (3,):
-        raise PluginOutputError(f"{who}: pose must have 3 values (x, y, theta), got {pose.shape}")
-    if not np.all(np.isfinite(pose)):
-        raise PluginOutputError(f"{who}: pose is not finite: {pose.tolist()}")
+    if len(pose) != 3:
+        raise PluginOutputError(f"{who}: pose must have 3 values (x, y, theta), got {len(pose)}")
+    if not all(math.isfinite(v) for v in pose):
+        raise PluginOutputError(f"{who}: pose is not finite: {pose}")
     cov = np.asarray(value.covariance, dtype=np.float64)
     if cov.shape != (3, 3):
         raise PluginOutputError(f"{who}: covariance must be 3x3, got shape {cov.shape}")
-    if not np.all(np.isfinite(cov)):
+    c = cov.tolist()  # nine Python floats: cheaper to check than numpy calls on a 3x3
+    if not all(math.isfinite(v) for row in c for v in row):
         raise PluginOutputError(f"{who}: covariance is not finite")
-    if np.any(np.diag(cov) < 0) or not np.allclose(cov, cov.T, atol=1e-9, rtol=1e-6):
+    scale = max(1.0, max(abs(v) for row in c for v in row))
+    asym = max(abs(c[0][1] - c[1][0]), abs(c[0][2] - c[2][0]), abs(c[1][2] - c[2][1]))
+    if c[0][0] < 0 or c[1][1] < 0 or c[2][2] < 0 or asym > 1e-6 * scale:
         raise PluginOutputError(f"{who}: covariance must be symmetric with a non-negative diagonal")
     samples = None
     if value.samples is not None:
@@ -180,7 +183,7 @@ def check_estimate(value: Any, who: str) -> Estimate:
         if not np.all(np.isfinite(weights)) or np.any(weights < 0):
             raise PluginOutputError(f"{who}: weights must be finite and non-negative")
     return Estimate(
-        pose=Pose2D.from_array(pose),
+        pose=Pose2D(pose[0], pose[1], pose[2]),
         covariance=cov,
         samples=samples,
         weights=weights,
