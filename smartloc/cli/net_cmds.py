@@ -10,6 +10,8 @@ __all__ = ["net"]
 
 #: Subcommands of ``smartloc net``: name -> "module:attribute".
 NET_COMMANDS: dict[str, str] = {
+    "check": "smartloc.cli.net_check:check",
+    "show": "smartloc.cli.net_check:show",
     "convert": "smartloc.cli.net_convert:convert",
     "run": "smartloc.cli.net_run:run",
     "render": "smartloc.cli.net_run:render",

@@ -26,7 +26,7 @@ from smartloc.net.model import ARC_KINDS, ActionValue, Net, Place, Property, Tra
 from smartloc.net.validate import check_net
 from smartloc.yamlfile import LocatedYaml, load_yaml, validation_diagnostics
 
-__all__ = ["SCHEMA_URL", "dump_net_yaml", "load_net_yaml", "parse_net_yaml"]
+__all__ = ["SCHEMA_URL", "dump_net_yaml", "flow_text", "load_net_yaml", "parse_net_yaml"]
 
 #: Where the header of written files points the editor for the JSON Schema: the committed
 #: ``docs/net.schema.json``, relative to a net in the checkout's ``nets/`` folder.
@@ -217,17 +217,17 @@ def _scalar(value: Any) -> str:
     return text.rstrip("\n")[1:-1]
 
 
-def _flow(value: Any) -> str:
-    """A value, collections in flow style, on one line."""
+def flow_text(value: Any) -> str:
+    """A value as YAML on one line, collections in flow style (``{motion: random}``)."""
     if isinstance(value, Mapping):
-        return "{" + ", ".join(f"{_scalar(k)}: {_flow(v)}" for k, v in value.items()) + "}"
+        return "{" + ", ".join(f"{_scalar(k)}: {flow_text(v)}" for k, v in value.items()) + "}"
     if isinstance(value, list | tuple):
-        return "[" + ", ".join(_flow(v) for v in value) + "]"
+        return "[" + ", ".join(flow_text(v) for v in value) + "]"
     return _scalar(value)
 
 
 def _arcs(arcs: Mapping[str, int]) -> str:
-    return _flow(list(arcs)) if all(w == 1 for w in arcs.values()) else _flow(dict(arcs))
+    return flow_text(list(arcs)) if all(w == 1 for w in arcs.values()) else flow_text(dict(arcs))
 
 
 def _item(lines: list[str], fields: Sequence[tuple[str, str]]) -> None:
@@ -280,7 +280,7 @@ def dump_net_yaml(net: Net, *, schema: str | None = SCHEMA_URL) -> str:
     if net.actions:
         lines.append("actions:")
         for place, acts in net.actions.items():
-            lines.append(f"  {_scalar(place)}: {_flow(acts)}")
+            lines.append(f"  {_scalar(place)}: {flow_text(acts)}")
     if net.properties:
         lines.append("properties:")
         for prop in net.properties:

@@ -1,0 +1,207 @@
+"""``smartloc net check`` and ``smartloc net show``: validate net files, and show what is in one."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+from rich.table import Table
+
+from smartloc.cli._common import EXIT_USER_ERROR, emit_json, format_option, out_console
+from smartloc.errors import NetFileError
+from smartloc.net.model import ARC_KINDS, Net
+
+__all__ = ["check", "net_summary", "show"]
+
+_PLAIN_PT_HELP = (
+    "Skip the closure checks (immediate transitions that would fire forever), for plain P/T"
+    " nets from other tools whose unlabelled transitions are not meant as immediate."
+)
+
+
+@click.command("check")
+@click.argument("files", nargs=-1, required=True, type=click.Path(path_type=Path))
+@click.option("--plain-pt", is_flag=True, help=_PLAIN_PT_HELP)
+@format_option
+@click.pass_context
+def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str) -> None:
+    """Check net files (YAML or PNML) and list every problem of every file.
+
+    Each problem has the file, line and column, the key path, what is wrong and a hint.
+    Exit status 0 when all files are valid, 2 when any is not.
+
+    \b
+    Examples:
+      smartloc net check nets/smart_localization.yaml
+      smartloc net check nets/*.yaml model.pnml --format json
+    """
+    from smartloc.net.io import load_net
+
+    results: list[dict[str, Any]] = []
+    console = out_console()
+    for path in files:
+        try:
+            net = load_net(path, closure_checks=not plain_pt)
+        except NetFileError as exc:
+            results.append(
+                {
+                    "file": str(path),
+                    "valid": False,
+                    "errors": [d.to_dict() for d in exc.diagnostics],
+                }
+            )
+            if fmt == "text":
+                n = len(exc.diagnostics)
+                console.print(
+                    f"[bold red]✗[/] {path}: {n} problem{'s' if n != 1 else ''}", markup=True
+                )
+                for d in exc.diagnostics:
+                    console.print(f"  {d.format()}", markup=False, highlight=False)
+            continue
+        results.append({"file": str(path), "valid": True, "errors": []})
+        if fmt == "text":
+            console.print(
+                f"[bold green]✓[/] {path}: valid ({len(net.places)} places,"
+                f" {len(net.transitions)} transitions, {len(net.events)} events,"
+                f" {len(net.properties)} properties)",
+                markup=True,
+            )
+    if fmt == "json":
+        emit_json({"files": results})
+    elif len(files) > 1:
+        bad = sum(not r["valid"] for r in results)
+        console.print(f"{len(files) - bad} of {len(files)} files valid", markup=False)
+    if any(not r["valid"] for r in results):
+        ctx.exit(EXIT_USER_ERROR)
+
+
+def _arcs_text(arcs: dict[str, int]) -> str:
+    return ", ".join(p if w == 1 else f"{p}×{w}" for p, w in arcs.items())
+
+
+def _action_text(actions: dict[str, Any]) -> str:
+    from smartloc.net.yaml_io import flow_text
+
+    return "; ".join(f"{name}: {flow_text(value)}" for name, value in actions.items())
+
+
+def net_summary(net: Net, file: str | None = None) -> dict[str, Any]:
+    """The content of a net as JSON-ready data (what ``net show --format json`` prints)."""
+    events: dict[str, list[str]] = {e: [] for e in net.events}
+    for t in net.transitions:
+        if t.event is not None:
+            events[t.event].append(t.id)
+    return {
+        "file": file,
+        "name": net.name,
+        "description": net.description,
+        "places": [
+            {
+                "id": p.id,
+                "label": p.label,
+                "tokens": p.tokens,
+                "capacity": p.capacity,
+                "actions": dict(net.actions.get(p.id, {})),
+            }
+            for p in net.places
+        ],
+        "transitions": [
+            {
+                "id": t.id,
+                "label": t.label,
+                "event": t.event,
+                "priority": t.priority,
+                **{key: dict(getattr(t, attr)) for attr, key in ARC_KINDS},
+            }
+            for t in net.transitions
+        ],
+        "events": events,
+        "immediate": [t.id for t in net.transitions if t.event is None],
+        "initial_marking": net.initial_tokens(),
+        "properties": [p.model_dump() for p in net.properties],
+    }
+
+
+@click.command("show")
+@click.argument("file", type=click.Path(path_type=Path))
+@click.option("--plain-pt", is_flag=True, help=_PLAIN_PT_HELP)
+@format_option
+@click.pass_context
+def show(ctx: click.Context, file: Path, plain_pt: bool, fmt: str) -> None:
+    """Show a net file: places, transitions, events and properties as tables.
+
+    \b
+    Examples:
+      smartloc net show nets/smart_localization.yaml
+      smartloc net show nets/smart_localization.yaml --format json
+    """
+    from smartloc.net.io import load_net
+
+    try:
+        net = load_net(file, closure_checks=not plain_pt)
+    except NetFileError as exc:
+        if fmt != "json":
+            raise
+        emit_json({"error": exc.summary, "diagnostics": [d.to_dict() for d in exc.diagnostics]})
+        ctx.exit(EXIT_USER_ERROR)
+    data = net_summary(net, str(file))
+    if fmt == "json":
+        emit_json(data)
+        return
+    console = out_console()
+    console.print(f"[bold]{net.name}[/]  ({file})", markup=True)
+    if net.description:
+        console.print(net.description.strip(), markup=False)
+    places = Table(title="Places", title_justify="left")
+    for col in ("id", "label", "tokens", "capacity", "actions"):
+        places.add_column(col, justify="right" if col in ("tokens", "capacity") else "left")
+    for p in data["places"]:
+        places.add_row(
+            p["id"],
+            p["label"],
+            str(p["tokens"]),
+            "∞" if p["capacity"] is None else str(p["capacity"]),
+            _action_text(p["actions"]),
+        )
+    console.print(places)
+    transitions = Table(title="Transitions (file order = tie-break order)", title_justify="left")
+    for col in ("id", "label", "event", "priority", "in", "out", "read", "inhibit"):
+        transitions.add_column(
+            col,
+            justify="right" if col == "priority" else "left",
+            min_width=len("(immediate)") if col == "event" else None,
+        )
+    for t in net.transitions:
+        transitions.add_row(
+            t.id,
+            t.label,
+            t.event if t.event is not None else "(immediate)",
+            str(t.priority),
+            *(_arcs_text(getattr(t, attr)) for attr, _ in ARC_KINDS),
+        )
+    console.print(transitions)
+    events = Table(title="Events", title_justify="left")
+    events.add_column("event")
+    events.add_column("transitions (highest priority first)")
+    for event, tids in data["events"].items():
+        ordered = sorted(tids, key=lambda tid: -net.transition(tid).priority)
+        events.add_row(event, ", ".join(ordered))
+    if data["immediate"]:
+        events.add_row("(immediate)", ", ".join(data["immediate"]))
+    console.print(events)
+    if net.properties:
+        props = Table(title="Properties", title_justify="left")
+        for col in ("name", "graph", "expected", "formula", "description"):
+            props.add_column(col)
+        for prop in net.properties:
+            props.add_row(
+                prop.name,
+                prop.graph,
+                "true" if prop.expected else "false",
+                prop.formula,
+                prop.description,
+            )
+        console.print(props)
+    marking = ", ".join(f"{p}×{n}" if n != 1 else p for p, n in net.initial_tokens().items())
+    console.print(f"initial marking: {{{marking}}}", markup=False)
