@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -63,6 +64,12 @@ class CompiledNet:
             a finite capacity that its firing increases: enabled only while ``M[p]`` is at most
             that value.
         immediate: Per transition, ``True`` when it has no event.
+        fast_arcs: Per transition, ``(need_arcs, inhibit_arcs, capacity_arcs, change_arcs)``
+            in one tuple (one lookup in the engine's inner loop).
+        cycle_memo: The engine's memo of whole cycles, ``(marking, events) -> (Step, longest
+            closure)``, filled by :func:`smartloc.net.engine.run_cycle` (bounded in size).
+            The engine is a pure function, so this lazily built table of the behaviour graph
+            never changes a result; it only skips recomputing cycles seen before.
     """
 
     net: Net
@@ -87,6 +94,10 @@ class CompiledNet:
     change_arcs: tuple[SparseArcs, ...] = field(init=False, repr=False)
     capacity_arcs: tuple[SparseArcs, ...] = field(init=False, repr=False)
     immediate: tuple[bool, ...] = field(init=False, repr=False)
+    fast_arcs: tuple[tuple[SparseArcs, SparseArcs, SparseArcs, SparseArcs], ...] = field(
+        init=False, repr=False
+    )
+    cycle_memo: dict[Any, Any] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:
         def sparse(rows: IntArray) -> tuple[SparseArcs, ...]:
@@ -106,6 +117,19 @@ class CompiledNet:
         object.__setattr__(self, "change_arcs", sparse(self.change))
         object.__setattr__(self, "capacity_arcs", tuple(capacity_arcs))
         object.__setattr__(self, "immediate", tuple(e is None for e in self.events))
+        object.__setattr__(
+            self,
+            "fast_arcs",
+            tuple(
+                zip(
+                    self.need_arcs,
+                    self.inhibit_arcs,
+                    self.capacity_arcs,
+                    self.change_arcs,
+                    strict=True,
+                )
+            ),
+        )
 
     @property
     def n_places(self) -> int:

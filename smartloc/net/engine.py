@@ -53,6 +53,7 @@ from smartloc.net.compiled import UNBOUNDED, CompiledNet
 
 __all__ = [
     "DEFAULT_CLOSURE_BOUND",
+    "MEMO_LIMIT",
     "Marking",
     "Step",
     "check_events",
@@ -73,6 +74,9 @@ __all__ = [
 
 #: Default maximum number of firings of one closure before it is called a livelock [G].
 DEFAULT_CLOSURE_BOUND: int = 1000
+
+#: Most cycles :func:`run_cycle` memoises per compiled net (then it stops adding).
+MEMO_LIMIT: int = 100_000
 
 
 class Marking(tuple[int, ...]):
@@ -255,13 +259,14 @@ def check_events(cnet: CompiledNet, events: Iterable[str]) -> None:
 
 
 def _enabled_ix(cnet: CompiledNet, m: Sequence[int], t: int) -> bool:
-    for p, w in cnet.need_arcs[t]:
+    need, inhibit, capacity, _ = cnet.fast_arcs[t]
+    for p, w in need:
         if m[p] < w:
             return False
-    for p, w in cnet.inhibit_arcs[t]:
+    for p, w in inhibit:
         if m[p] >= w:
             return False
-    for p, limit in cnet.capacity_arcs[t]:  # noqa: SIM110 - a loop is faster than all()
+    for p, limit in capacity:  # noqa: SIM110 - a loop is faster than all()
         if m[p] > limit:
             return False
     return True
@@ -373,28 +378,59 @@ def fire(cnet: CompiledNet, m: Sequence[int], t: str | int) -> Marking:
 # dispatch, closure, cycle
 
 
-def _dispatch_ix(
-    cnet: CompiledNet, m: Sequence[int], event: str, fired: list[int]
-) -> Sequence[int]:
+def _dispatch_ix(cnet: CompiledNet, m: list[int], event: str, fired: list[int]) -> None:
+    """Dispatch ``event`` on the token list ``m`` in place, appending what fires."""
+    fast = cnet.fast_arcs
     for t in cnet.by_event.get(event, ()):
-        if _enabled_ix(cnet, m, t):
-            m = _fire_ix(cnet, m, t)
-            fired.append(t)
-    return m
+        need, inhibit, capacity, change = fast[t]
+        for p, w in need:
+            if m[p] < w:
+                break
+        else:
+            for p, w in inhibit:
+                if m[p] >= w:
+                    break
+            else:
+                for p, limit in capacity:
+                    if m[p] > limit:
+                        break
+                else:
+                    for p, d in change:
+                        m[p] += d
+                    fired.append(t)
 
 
-def _close_ix(cnet: CompiledNet, m: Sequence[int], fired: list[int], bound: int) -> Sequence[int]:
+def _close_ix(cnet: CompiledNet, m: list[int], fired: list[int], bound: int) -> int:
+    """Close the token list ``m`` in place; returns the number of immediate firings.
+
+    Each round fires the first enabled transition of ``immediate_order`` (the enabledness
+    test is inlined: this loop is the engine's hot path).
+    """
     order = cnet.immediate_order
+    fast = cnet.fast_arcs
     count = 0
     while True:
         for t in order:
-            if _enabled_ix(cnet, m, t):
-                m = _fire_ix(cnet, m, t)
-                fired.append(t)
-                count += 1
-                break
+            need, inhibit, capacity, change = fast[t]
+            for p, w in need:
+                if m[p] < w:
+                    break
+            else:
+                for p, w in inhibit:
+                    if m[p] >= w:
+                        break
+                else:
+                    for p, limit in capacity:
+                        if m[p] > limit:
+                            break
+                    else:
+                        for p, d in change:
+                            m[p] += d
+                        fired.append(t)
+                        count += 1
+                        break
         else:
-            return m
+            return count
         if count > bound:
             raise LivelockError(_livelock_cycle(cnet, m, bound), bound)
 
@@ -415,7 +451,7 @@ def _livelock_cycle(cnet: CompiledNet, m: Sequence[int], bound: int) -> tuple[st
                 m = _fire_ix(cnet, m, t)
                 trail.append(t)
                 break
-        else:  # pragma: no cover - the caller saw the closure still running
+        else:  # the closure ends after all, just beyond the bound: report its tail
             break
         key = tuple(m)
         if key in seen:
@@ -453,9 +489,10 @@ def dispatch(cnet: CompiledNet, m: Sequence[int], event: str) -> Step:
     """
     _check_length(cnet, m)
     fired: list[int] = []
-    out = _dispatch_ix(cnet, m, event, fired)
+    out = list(m)
+    _dispatch_ix(cnet, out, event, fired)
     names = _names(cnet, fired)
-    return Step(_as_marking(out), names, ((event, names),))
+    return Step(_new_marking(out), names, ((event, names),))
 
 
 def close(cnet: CompiledNet, m: Sequence[int], *, bound: int = DEFAULT_CLOSURE_BOUND) -> Step:
@@ -478,9 +515,10 @@ def close(cnet: CompiledNet, m: Sequence[int], *, bound: int = DEFAULT_CLOSURE_B
     """
     _check_length(cnet, m)
     fired: list[int] = []
-    out = _close_ix(cnet, m, fired, bound)
+    out = list(m)
+    _close_ix(cnet, out, fired, bound)
     names = _names(cnet, fired)
-    return Step(_as_marking(out), names, ((None, names),))
+    return Step(_new_marking(out), names, ((None, names),))
 
 
 def run_cycle(
@@ -489,14 +527,22 @@ def run_cycle(
     events: Iterable[str],
     *,
     bound: int = DEFAULT_CLOSURE_BOUND,
+    memo: bool = True,
 ) -> Step:
     """One runtime cycle: for each event in order, dispatch it, then close.
 
+    The result depends only on ``(m, events)``, so it is memoised in ``cnet.cycle_memo``
+    (a lazily built table of the behaviour graph, at most :data:`MEMO_LIMIT` entries): a
+    cycle seen before costs one dictionary lookup and returns the same (immutable)
+    :class:`Step`.
+
     Args:
         cnet: The compiled net.
-        m: A stable marking (the previous cycle's result).
+        m: A marking, normally the previous cycle's stable marking (a vanishing one is
+            closed after the first event's dispatch).
         events: The cycle's events, in the order the monitors raised them.
         bound: Closure bound (see :func:`close`).
+        memo: Use and fill the memo (``False`` always computes, e.g. to time the engine).
 
     Returns:
         The cycle's stable marking, every transition fired, and the firings per event.
@@ -504,16 +550,32 @@ def run_cycle(
     Raises:
         LivelockError: A closure did not terminate.
     """
+    evs = events if isinstance(events, tuple) else tuple(events)
+    if memo:
+        key = (m if isinstance(m, tuple) else tuple(m), evs)
+        hit = cnet.cycle_memo.get(key)
+        if hit is not None and hit[1] <= bound:
+            return hit[0]  # type: ignore[no-any-return]
     _check_length(cnet, m)
-    all_fired: list[int] = []
+    cur = list(m)
+    names = cnet.transitions
+    all_fired: list[str] = []
     per_event: list[tuple[str | None, tuple[str, ...]]] = []
-    for event in events:
+    stable = False
+    longest = 0
+    for event in evs:
         fired: list[int] = []
-        m = _dispatch_ix(cnet, m, event, fired)
-        m = _close_ix(cnet, m, fired, bound)
-        all_fired.extend(fired)
-        per_event.append((event, _names(cnet, fired)))
-    return Step(_as_marking(m), _names(cnet, all_fired), tuple(per_event))
+        _dispatch_ix(cnet, cur, event, fired)
+        if fired or not stable:  # an unchanged stable marking needs no closure
+            longest = max(longest, _close_ix(cnet, cur, fired, bound))
+            stable = True
+        ids = tuple(names[t] for t in fired)
+        all_fired.extend(ids)
+        per_event.append((event, ids))
+    step = Step(_new_marking(cur), tuple(all_fired), tuple(per_event))
+    if memo and len(cnet.cycle_memo) < MEMO_LIMIT:
+        cnet.cycle_memo[key] = (step, longest)
+    return step
 
 
 def start(cnet: CompiledNet, *, bound: int = DEFAULT_CLOSURE_BOUND) -> Step:
@@ -541,7 +603,3 @@ def is_stable(cnet: CompiledNet, m: Sequence[int]) -> bool:
     """
     _check_length(cnet, m)
     return not any(_enabled_ix(cnet, m, t) for t in cnet.immediate_order)
-
-
-def _as_marking(m: Sequence[int]) -> Marking:
-    return m if isinstance(m, Marking) else _new_marking(list(m))

@@ -257,6 +257,35 @@ def test_run_cycle_dispatches_events_in_order_each_followed_by_its_closure() -> 
     assert marking_to_dict(cnet, step.marking) == {"D": 1}
 
 
+def test_run_cycle_memo_returns_the_same_step_and_respects_the_bound() -> None:
+    chain = [{"id": f"c{i}", "in": [f"Q{i}"], "out": [f"Q{i + 1}"]} for i in range(5)]
+    cnet = make(
+        [{"id": "S", "tokens": 1}] + [{"id": f"Q{i}"} for i in range(6)],
+        [{"id": "go", "event": "Go", "in": ["S"], "out": ["Q0"]}, *chain],
+    )
+    m0 = initial_marking(cnet)
+    first = run_cycle(cnet, m0, ["Go"])
+    assert first.fired == ("go", "c0", "c1", "c2", "c3", "c4")
+    assert run_cycle(cnet, m0, ("Go",)) is first  # memo hit
+    assert run_cycle(cnet, list(m0), iter(["Go"])) is first  # any sequence types
+    assert run_cycle(cnet, m0, ["Go"], memo=False) == first
+    with pytest.raises(LivelockError):  # the memo never hides a bound violation
+        run_cycle(cnet, m0, ["Go"], bound=3)
+    assert len(cnet.cycle_memo) == 1
+
+
+def test_memo_stops_growing_at_its_limit(monkeypatch: pytest.MonkeyPatch) -> None:
+    import smartloc.net.engine as engine
+
+    monkeypatch.setattr(engine, "MEMO_LIMIT", 2)
+    cnet = make([{"id": "A", "tokens": 5}], [{"id": "t", "event": "E", "in": ["A"]}])
+    m = initial_marking(cnet)
+    for _ in range(4):
+        m = run_cycle(cnet, m, ["E"]).marking
+    assert m == (1,)
+    assert len(cnet.cycle_memo) == 2
+
+
 # ---------------------------------------------------------------------------------------------
 # properties on random nets
 
@@ -340,6 +369,15 @@ def test_cycles_end_stable_and_replay_exactly(case: tuple[Any, Marking], events:
         return
     assert is_stable(cnet, step.marking)
     assert step == run_cycle(cnet, m0, events, bound=60)
+    assert step == run_cycle(cnet, m0, events, bound=60, memo=False)
+    # the cycle equals dispatch + close per event, composed by hand
+    m = m0
+    for i, e in enumerate(events):
+        d = dispatch(cnet, m, e)
+        c = close(cnet, d.marking, bound=60)
+        assert step.by_event[i] == (e, d.fired + c.fired)
+        m = c.marking
+    assert m == step.marking
     # the recorded firings replay through fire() to the same marking
     m = m0
     for t in step.fired:
