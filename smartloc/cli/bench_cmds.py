@@ -11,6 +11,7 @@ __all__ = ["bench"]
 #: Benchmarks: name -> "module:attribute" of a click command.
 BENCHMARKS: dict[str, str] = {
     "cycle": "smartloc.bench.cycle:command",
+    "engine": "smartloc.bench.engine:command",
 }
 
 
