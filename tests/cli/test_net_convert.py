@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import json
+import re
+import shlex
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 
 from smartloc.cli import main
@@ -108,3 +111,48 @@ def test_pipe_export_lists_what_pipe_cannot_show(tmp_path: Path) -> None:
     assert 'type="P/T net"' in text and "<text>" not in text
     code, _, err = _run(str(SHIPPED), str(tmp_path / "x.yaml"), "--dialect", "pipe")
     assert code == 2 and "--dialect pipe needs a PNML target" in err
+
+
+def _doc_examples() -> list[tuple[list[str], list[str]]]:
+    """``(argv, expected output lines)`` of every ``$ smartloc net convert`` in docs/pnml.md."""
+    text = (REPO / "docs" / "pnml.md").read_text(encoding="utf-8")
+    out: list[tuple[list[str], list[str]]] = []
+    for block in re.findall(r"```console\n(.*?)```", text, re.S):
+        for chunk in re.split(r"^\$ ", block, flags=re.M)[1:]:
+            command, *expected = chunk.strip().splitlines()
+            argv = shlex.split(command)
+            if argv[:3] == ["smartloc", "net", "convert"]:
+                out.append((argv[3:], [line.strip() for line in expected]))
+    return out
+
+
+def test_the_documented_examples_run_as_shown(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(REPO)
+    examples = _doc_examples()
+    assert len(examples) >= 4
+    for args, expected in examples:
+        source, target, *options = args
+        if source == "broken.pnml":
+            (tmp_path / source).write_text(
+                '<?xml version="1.0"?>\n<pnml xmlns="http://www.pnml.org/version-2009/grammar/'
+                'pnml">\n  <net id="n" type="http://www.pnml.org/version-2009/grammar/ptnet">'
+                '<page id="g">\n    <place id="p"><initialMarking><text>two</text>'
+                '</initialMarking></place>\n    <transition id="t"/>\n'
+                '    <arc id="a1" source="p" target="t"/>\n'
+                '    <arc id="a2" source="p" target="tt"/>\n  </page></net>\n</pnml>\n',
+                encoding="utf-8",
+            )
+            source_arg = str(tmp_path / source)
+        else:
+            if source.startswith("../shared/"):
+                shared_file(source.removeprefix("../shared/data/"))
+            source_arg = source
+        out_path = tmp_path / Path(target).name
+        result = CliRunner().invoke(main, ["net", "convert", source_arg, str(out_path), *options])
+        got = [
+            line.strip().replace(str(out_path), target).replace(source_arg, source)
+            for line in result.output.splitlines()
+        ]
+        assert got == expected, f"docs/pnml.md example {args} now prints:\n" + "\n".join(got)
