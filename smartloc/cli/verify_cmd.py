@@ -76,7 +76,8 @@ def _print_report(report: NetReport, show_traces: bool) -> None:
             console.print(Text(f"\n{r.name}:", style="bold"))
             console.print(Text(property_explanation(r)))
     failed = sum(not r.passed for r in report.properties)
-    summary = f"{len(report.properties)} properties, {failed} failed"
+    n = len(report.properties)
+    summary = f"{n} propert{'y' if n == 1 else 'ies'}, {failed} failed"
     console.print(Text(summary, style="bold red" if failed else "bold green"))
 
 

@@ -30,7 +30,7 @@ def test_shipped_net_passes_with_table() -> None:
 
 def test_bundled_net_by_name() -> None:
     code, out, _ = run("smart_localization", "-p", "safe")
-    assert code == 0 and "1 properties, 0 failed" in out
+    assert code == 0 and "1 property, 0 failed" in out
 
 
 def test_broken_net_exits_1_with_counterexample() -> None:
@@ -123,3 +123,38 @@ def test_missing_file_exits_2_and_other_nets_still_run(tmp_path: Path) -> None:
 def test_help_has_an_example() -> None:
     result = CliRunner().invoke(main, ["verify", "--help"])
     assert result.exit_code == 0 and "smartloc verify nets/smart_localization.yaml" in result.output
+
+
+def test_docs_counterexamples_match_the_real_output() -> None:
+    """The transcripts in docs/verification.md are what the command prints."""
+    doc = (REPO / "docs" / "verification.md").read_text(encoding="utf-8")
+    for net, lines in (
+        (
+            BROKEN,
+            [
+                "  1. Obstacles: t3 t11 -> {P2, P3, P5, P9, P12}",
+                "  2. NotObstacles: t4 -> {P2, P3, P5, P10, P12}",
+                "4 properties, 2 failed",
+            ],
+        ),
+        (
+            str(REPO / "docs" / "examples" / "livelock_net.yaml"),
+            ["  1. Obstacles: t3 then forever speak -> hush -> ... (livelock)"],
+        ),
+    ):
+        _, out, _ = run(net)
+        for line in lines:
+            assert line in doc and line in out.splitlines()
+
+
+def test_pre_commit_hook_definition() -> None:
+    import re
+
+    import yaml
+
+    (hook,) = yaml.safe_load((REPO / ".pre-commit-hooks.yaml").read_text(encoding="utf-8"))
+    assert hook["id"] == "smartloc-verify" and hook["entry"] == "smartloc verify"
+    files = re.compile(hook["files"])
+    assert files.search("nets/smart_localization.yaml")
+    assert files.search("robot/nets/custom.pnml")
+    assert not files.search("nets/scenarios/crowd.yaml")

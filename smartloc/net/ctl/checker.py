@@ -552,7 +552,7 @@ def _note(notes: list[str], note: str | None) -> None:
 
 
 def _lasso_note(lasso: Path, f: Formula, positive: bool) -> str:
-    what = to_text(f) if positive else f"!({to_text(f)})"
+    what = to_text(f) if positive else to_text(Not(f))
     if lasso.loop_start is not None:
         return (
             f"{what} holds forever along this path: it loops back to step"
