@@ -25,6 +25,8 @@ COMMANDS: dict[str, str] = {
     "plugins": "smartloc.cli.plugins_cmd:plugins",
     "run": "smartloc.cli.run_cmd:run",
     "conform": "smartloc.cli.conform_cmd:conform",
+    "world": "smartloc.cli.world_cmds:world",
+    "sim": "smartloc.cli.sim_cmd:sim",
 }
 
 

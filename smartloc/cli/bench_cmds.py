@@ -11,7 +11,10 @@ __all__ = ["bench"]
 #: Benchmarks: name -> "module:attribute" of a click command.
 BENCHMARKS: dict[str, str] = {
     "cycle": "smartloc.bench.cycle:command",
+    "raycast": "smartloc.bench.raycast:command",
+    "reach": "smartloc.bench.reach:command",
     "engine": "smartloc.bench.engine:command",
+    "sim": "smartloc.bench.sim:command",
 }
 
 

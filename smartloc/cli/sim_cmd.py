@@ -1,0 +1,96 @@
+"""``smartloc sim WORLD``: drive the simulated robot and write a CARMEN log and TUM ground truth."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from smartloc.cli._common import emit_json, format_option, out_console
+
+__all__ = ["sim"]
+
+
+@click.command()
+@click.argument("world_name", metavar="WORLD")
+@click.option("--steps", type=click.IntRange(min=1), default=1000, show_default=True,
+              help="Frames to simulate (one per laser or sonar event).")  # fmt: skip
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of every random draw.")
+@click.option("--people", type=click.IntRange(min=0), default=None,
+              help="Number of people (default: the world's count).")  # fmt: skip
+@click.option("--mode", type=click.Choice(["random", "planned", "stop"]), default="random",
+              show_default=True, help="Motion mode of the robot.")  # fmt: skip
+@click.option("--laser-rate", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Laser scans per second (default 10).")  # fmt: skip
+@click.option(
+    "--options",
+    "options_file",
+    type=click.Path(exists=True, dir_okay=False, path_type=Path),
+    help="YAML file of simulator options (laser, sonar, odometry, motion); see docs/simulator.md.",
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=Path("sim_out"),
+    show_default=True,
+    help="Folder for sim.log, truth.tum, odometry.tum, frames.jsonl, summary.json.",
+)
+@format_option
+def sim(
+    world_name: str,
+    steps: int,
+    seed: int,
+    people: int | None,
+    mode: str,
+    laser_rate: float | None,
+    options_file: Path | None,
+    out_dir: Path,
+    fmt: str,
+) -> None:
+    """Simulate a robot in WORLD and write its log (CARMEN) and ground truth (TUM).
+
+    The same seed gives the same files byte for byte.
+
+    \b
+    Examples:
+      smartloc sim exhibition_hall --steps 3000 --seed 7 --people 20 --out hall_run
+      smartloc sim office_floor --mode planned --out office_run --format json
+      smartloc sim corridor --options my_sim.yaml --out corridor_run
+    """
+    from smartloc.errors import ConfigError
+    from smartloc.sim.simulator import SimOptions, Simulator, write_simulation
+    from smartloc.sim.world import load_world
+    from smartloc.yamlfile import load_model
+
+    world = load_world(world_name)
+    options = (
+        load_model(SimOptions, options_file, filename=str(options_file))
+        if options_file is not None
+        else SimOptions()
+    )
+    updates: dict[str, object] = {"initial_mode": mode}
+    if laser_rate is not None:
+        updates["laser"] = options.laser.model_copy(update={"rate_hz": laser_rate})
+    options = options.model_copy(update=updates)
+    spec = world.model.people
+    if people is not None and people > spec.max_count:
+        raise ConfigError.single(
+            f"--people {people} is more than world {world.name!r} has room for",
+            file=world.source,
+            path=("people", "max_count"),
+            hint=f"use at most {spec.max_count}, or raise people.max_count in the world file",
+        )
+    simulator = Simulator(world, options, seed=seed, people=people)
+    summary = write_simulation(simulator, steps, out_dir)
+    if fmt == "json":
+        emit_json({"out": str(out_dir), **summary})
+        return
+    console = out_console()
+    console.print(
+        f"{world.name}: {summary['frames']} frames ({summary['scans']} scans, "
+        f"{summary['sonar_readings']} sonar readings) over {summary['duration_s']:.1f} s, "
+        f"{summary['people']} people, robot drove {summary['distance_m']:.1f} m, "
+        f"odometry off by {summary['final_odometry_error_m']:.2f} m at the end"
+    )
+    console.print(f"wrote {out_dir}/: " + ", ".join(summary["files"]))

@@ -1,0 +1,147 @@
+"""``smartloc world ...``: list, check and render simulated worlds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+from rich.table import Table
+
+from smartloc.cli._common import emit_json, format_option, out_console
+
+__all__ = ["world"]
+
+
+def _describe(name: str) -> dict[str, Any]:
+    from smartloc.sim.world import load_world
+
+    w = load_world(name)
+    xmin, ymin, xmax, ymax = w.bounds
+    return {
+        "name": w.name,
+        "source": w.source,
+        "size_m": [round(xmax - xmin, 3), round(ymax - ymin, 3)],
+        "segments": len(w.shapes.segments),
+        "arcs": len(w.shapes.arcs),
+        "discs": len(w.shapes.discs),
+        "subdivisions": len(w.cells),
+        "rooms": [r.id for r in w.model.rooms],
+        "routes": len(w.model.routes),
+        "people": w.model.people.count,
+        "max_people": w.model.people.max_count,
+        "events": [e.kind for e in w.model.events],
+        "description": w.model.description,
+    }
+
+
+@click.group()
+def world() -> None:
+    """Simulated worlds: the bundled ones, your own YAML files.
+
+    \b
+    Examples:
+      smartloc world list
+      smartloc world check my_world.yaml
+      smartloc world render exhibition_hall -o hall.png
+    """
+
+
+@world.command("list")
+@format_option
+def list_worlds(fmt: str) -> None:
+    """List the bundled worlds.
+
+    \b
+    Example:
+      smartloc world list --format json
+    """
+    from smartloc.sim.world import bundled_worlds
+
+    rows = [_describe(name) for name in bundled_worlds()]
+    if fmt == "json":
+        emit_json({"worlds": rows})
+        return
+    table = Table(title="bundled worlds")
+    for col in ("name", "size (m)", "segments", "arcs", "discs", "cells", "people"):
+        table.add_column(col)
+    for r in rows:
+        table.add_row(
+            r["name"],
+            f"{r['size_m'][0]:g} × {r['size_m'][1]:g}",
+            str(r["segments"]),
+            str(r["arcs"]),
+            str(r["discs"]),
+            str(r["subdivisions"]),
+            f"{r['people']} (max {r['max_people']})",
+        )
+    out_console().print(table)
+
+
+@world.command("check")
+@click.argument("world_name", metavar="WORLD")
+@format_option
+def check(world_name: str, fmt: str) -> None:
+    """Validate a world file (or a bundled world); exit 2 with located errors when bad.
+
+    \b
+    Example:
+      smartloc world check my_world.yaml
+    """
+    info = _describe(world_name)
+    if fmt == "json":
+        emit_json({"ok": True, "world": info})
+    else:
+        out_console().print(
+            f"{info['source']}: ok ({info['size_m'][0]:g} m × {info['size_m'][1]:g} m, "
+            f"{info['subdivisions']} subdivisions, {info['routes']} routes)"
+        )
+
+
+@world.command("render")
+@click.argument("world_name", metavar="WORLD")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="Image to write (.png, .svg or .pdf).",
+)
+@click.option("--subdivisions/--no-subdivisions", default=True, help="Shade and label cells.")
+@click.option("--routes/--no-routes", default=True, help="Draw people's routes.")
+@click.option(
+    "--trajectory",
+    type=click.Path(exists=True, dir_okay=False, path_type=Path),
+    help="A TUM trajectory (e.g. truth.tum from smartloc sim) to draw.",
+)
+@format_option
+def render(
+    world_name: str,
+    output: Path,
+    subdivisions: bool,
+    routes: bool,
+    trajectory: Path | None,
+    fmt: str,
+) -> None:
+    """Draw a world: walls, obstacles, subdivisions with their ids, people's routes.
+
+    \b
+    Examples:
+      smartloc world render exhibition_hall -o hall.png
+      smartloc world render office_floor -o office.svg --no-routes
+      smartloc world render exhibition_hall -o run.png --trajectory out/truth.tum
+    """
+    from smartloc.sim.render import render_world
+    from smartloc.sim.world import load_world
+
+    w = load_world(world_name)
+    truth = None
+    if trajectory is not None:
+        from smartloc.io.tum import read_tum
+
+        truth = read_tum(trajectory).poses
+    path = render_world(w, output, show_subdivisions=subdivisions, show_routes=routes, truth=truth)
+    if fmt == "json":
+        emit_json({"world": w.name, "output": str(path), "subdivisions": len(w.cells)})
+    else:
+        out_console().print(f"wrote {path} ({w.name}, {len(w.cells)} subdivisions)")

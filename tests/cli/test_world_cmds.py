@@ -1,0 +1,63 @@
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from click.testing import CliRunner
+
+from smartloc.cli import main
+
+
+def test_world_list_json_names_the_bundled_worlds() -> None:
+    r = CliRunner().invoke(main, ["world", "list", "--format", "json"])
+    assert r.exit_code == 0, r.output
+    worlds = {w["name"]: w for w in json.loads(r.output)["worlds"]}
+    assert {"exhibition_hall", "office_floor", "corridor"} <= set(worlds)
+    assert worlds["office_floor"]["subdivisions"] >= 17
+    assert worlds["exhibition_hall"]["max_people"] >= 30
+
+
+def test_world_list_text_is_a_table() -> None:
+    r = CliRunner().invoke(main, ["world", "list"])
+    assert r.exit_code == 0
+    assert "office_floor" in r.output and "cells" in r.output
+
+
+def test_world_render_writes_a_png(tmp_path: Path) -> None:
+    out = tmp_path / "office.png"
+    r = CliRunner().invoke(main, ["world", "render", "office_floor", "-o", str(out)])
+    assert r.exit_code == 0, r.output
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_world_render_draws_a_trajectory(tmp_path: Path) -> None:
+    tum = tmp_path / "t.tum"
+    tum.write_text("0 4 7 0 0 0 0 1\n1 6 7 0 0 0 0 1\n", encoding="utf-8")
+    out = tmp_path / "run.svg"
+    r = CliRunner().invoke(
+        main,
+        ["world", "render", "office_floor", "-o", str(out), "--trajectory", str(tum),
+         "--format", "json"],
+    )  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.output)["output"] == str(out)
+    assert "<svg" in out.read_text(encoding="utf-8")
+
+
+def test_world_check_reports_located_errors_and_exits_2(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "name: box\nwalls:\n  - {kind: circle, center: [1, 1], radius: -2}\n"
+        "robot: {start: [3, 3, 0]}\n",
+        encoding="utf-8",
+    )
+    r = CliRunner().invoke(main, ["world", "check", str(bad)])
+    assert r.exit_code == 2
+    assert f"{bad}:3:" in r.output
+    assert "Traceback" not in r.output
+
+
+def test_world_check_ok(tmp_path: Path) -> None:
+    r = CliRunner().invoke(main, ["world", "check", "corridor", "--format", "json"])
+    assert r.exit_code == 0
+    assert json.loads(r.output)["ok"] is True
