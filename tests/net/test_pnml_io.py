@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -20,7 +22,7 @@ from smartloc.net.pnml import (
     parse_pnml,
     read_pnml,
 )
-from tests.conftest import shared_file
+from tests.conftest import REPO, shared_file
 
 
 def _doc(body: str, *, net_extra: str = "", net_type: str = PTNET_TYPE) -> bytes:
@@ -653,3 +655,17 @@ def test_any_net_round_trips(net: Net) -> None:
     again = parse_pnml(text.encode("utf-8"), "rt.pnml", check=False).net
     assert again == net
     assert dump_pnml(again) == text
+
+
+def test_the_python_example_of_the_docs_runs() -> None:
+    shared_file("pnml/ERK-PT-000001/model.pnml")
+    shared_file("pnml-dialects/sensing_jarp.pnml")
+    text = (REPO / "docs" / "pnml.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks
+    for code in blocks:
+        result = subprocess.run(
+            [sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=120
+        )
+        assert result.returncode == 0, result.stderr
+    assert "jarp" in result.stdout
