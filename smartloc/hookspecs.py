@@ -31,6 +31,7 @@ import numpy.typing as npt
 import pluggy
 from pydantic import BaseModel, ConfigDict
 
+from smartloc import hookimpl as _hookimpl
 from smartloc.io.records import LaserScan
 from smartloc.net.model import ActionValue
 from smartloc.se2 import Pose2D
@@ -71,8 +72,9 @@ PROJECT_NAME = "smartloc"
 hookspec = pluggy.HookspecMarker(PROJECT_NAME)
 """Marks a function of this module as a hook specification."""
 
-hookimpl = pluggy.HookimplMarker(PROJECT_NAME)
-"""Marks a plugin function as the implementation of the hook with the same name."""
+#: Marks a plugin function as the implementation of the hook with the same name (the same
+#: marker as ``smartloc.hookimpl``).
+hookimpl = _hookimpl
 
 FloatArray = npt.NDArray[np.float64]
 
