@@ -1,0 +1,355 @@
+"""The Monte Carlo localizer: a particle filter over (x, y, theta) on an occupancy grid.
+
+Cycle: :meth:`MonteCarloLocalizer.predict` samples the odometry motion model for every
+particle; :meth:`~MonteCarloLocalizer.update` weights them by the sensor model (RISF, RISF x
+ASF on polygonal scans, or the likelihood field), and resamples (low variance) when the
+effective sample size drops; :meth:`~MonteCarloLocalizer.estimate` reports the
+maximum-probability sample (the paper's estimate) or the weighted mean, the covariance, and
+the figures the smart-localization monitors read: v(s) in mm² and m², the reliability at the
+estimate, the number of samples.
+
+Sample regimes (the net's ``samples:`` action): *global* keeps ``global_samples`` and, at every
+resampling, redraws ``global_injection`` of them uniformly over the map's free space, so a lost
+or kidnapped robot is found again; *tracking* shrinks to ``tracking_samples`` and injects
+nothing (unless augmented MCL's ``alpha_slow``/``alpha_fast`` ask for it). Every random draw
+comes from the generator the runtime gives.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from smartloc.errors import PluginError
+from smartloc.hookspecs import Estimate, SampleMode, SetupContext
+from smartloc.io.records import LaserScan
+from smartloc.maps.grid import OccupancyGrid
+from smartloc.maps.likelihood import LikelihoodField, likelihood_field
+from smartloc.maps.raycast import RayCastOptions, make_raycaster
+from smartloc.se2 import Pose2D, compose, wrap_angle
+from smartloc.sources import Frame
+from smartloc_hough_gate.hough import HoughOptions, detect_lines
+from smartloc_mcl.motion import sample_odometry_motion
+from smartloc_mcl.options import MclOptions
+from smartloc_mcl.resample import (
+    effective_sample_size,
+    kld_sample_count,
+    low_variance_resample,
+)
+from smartloc_mcl.sensor import ASF_FLOOR, agreement_ratio, angle_similarity, risf
+
+__all__ = ["MonteCarloLocalizer", "beam_subset"]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+def beam_subset(n_beams: int, wanted: int) -> npt.NDArray[np.int64]:
+    """Indices of ``wanted`` beams spread evenly over ``n_beams`` (all when fewer)."""
+    if wanted >= n_beams:
+        return np.arange(n_beams, dtype=np.int64)
+    return np.unique(np.round(np.linspace(0, n_beams - 1, wanted)).astype(np.int64))
+
+
+class MonteCarloLocalizer:
+    """Particle filter localizer (implements :class:`smartloc.hookspecs.Localizer`).
+
+    Args:
+        options: Filter options.
+        context: The runtime's setup context; ``context.world_map`` must be an occupancy grid.
+
+    Raises:
+        PluginError: No map, or a map without free space.
+    """
+
+    def __init__(self, options: MclOptions, context: SetupContext) -> None:
+        grid = context.world_map
+        if not isinstance(grid, OccupancyGrid):
+            raise PluginError(
+                "plugin 'mcl': the localizer needs a map; give the robot config a `map:` "
+                "(ROS map yaml, PNG or wean.dat)"
+            )
+        self.options = options
+        self.grid = grid
+        self.rng = context.rng
+        self.laser_offset = np.asarray(context.laser_offset, dtype=np.float64)
+        self.raycaster = make_raycaster(
+            grid,
+            options.raycast_method,
+            RayCastOptions(max_memory_mb=options.raycast_memory_mb),
+        )
+        self.field: LikelihoodField | None = None
+        if options.sensor_model == "likelihood_field":
+            self.field = likelihood_field(grid, options.likelihood_field)
+        free = np.argwhere(grid.free)
+        if len(free) == 0:
+            raise PluginError("plugin 'mcl': the map has no free cell to place samples in")
+        self._free_cells = free
+        self._hough = HoughOptions()
+        self._w_slow = 0.0
+        self._w_fast = 0.0
+        self._figures: dict[str, float] = {}
+        self._best_zhat: tuple[FloatArray, FloatArray, FloatArray, float] | None = None
+        if options.initial_pose is not None:
+            self.mode: SampleMode = "tracking"
+            self.particles = self._around(
+                np.asarray(options.initial_pose),
+                np.asarray(options.initial_std),
+                options.tracking_samples,
+            )
+        else:
+            self.mode = "global"
+            self.particles = self.uniform_samples(options.global_samples)
+        self.weights = np.full(len(self.particles), 1.0 / len(self.particles))
+
+    # ------------------------------------------------------------------ sampling helpers
+    def uniform_samples(self, n: int) -> FloatArray:
+        """``n`` poses uniform over the map's (observed) free cells, uniform heading."""
+        pick = self._free_cells[self.rng.integers(0, len(self._free_cells), n)]
+        jitter = self.rng.random((n, 2))
+        uv = np.stack([pick[:, 1] + jitter[:, 0], pick[:, 0] + jitter[:, 1]], axis=-1)
+        xy = self.grid.grid_to_world(uv)
+        theta = self.rng.uniform(-math.pi, math.pi, n)
+        return np.column_stack([xy, theta])
+
+    def _around(self, pose: FloatArray, std: FloatArray, n: int) -> FloatArray:
+        out = pose[None, :] + self.rng.normal(0.0, 1.0, (n, 3)) * std[None, :]
+        out[:, 2] = wrap_angle(out[:, 2])
+        return out
+
+    def _laser_offset_for(self, scan: LaserScan) -> FloatArray:
+        own = np.asarray(scan.laser_offset, dtype=np.float64)
+        return own if np.any(own != 0.0) else self.laser_offset
+
+    # ------------------------------------------------------------------ Localizer protocol
+    def predict(self, motion: Pose2D, frame: Frame) -> None:
+        """Move every sample by a noisy copy of the odometry motion."""
+        del frame
+        self.particles = sample_odometry_motion(
+            self.particles, np.asarray(motion), self.options.motion, self.rng
+        )
+
+    def update(self, scan: LaserScan, world_map: Any) -> None:
+        """Weight the samples by the scan, resample when needed, refresh the figures."""
+        del world_map  # the grid given at set-up is the one ray casting was prepared for
+        o = self.options
+        idx = beam_subset(scan.n_beams, o.beams)
+        z = np.asarray(scan.ranges[idx], dtype=np.float64)
+        angles = scan.angles[idx]
+        max_range = float(scan.max_range)
+        offset = self._laser_offset_for(scan)
+        laser_poses = compose(self.particles, offset)
+        polygonal = False
+        if self.field is not None:
+            log_w = self.field.log_likelihood(laser_poses, z, angles)
+            keep = np.isfinite(z) & (z > 0) & (z < o.likelihood_field.max_range)
+            mean_lik = float(np.mean(np.exp(log_w / max(1, int(keep.sum())))))
+            zhat = None
+        else:
+            zhat = self.raycaster.ranges(laser_poses, angles, max_range)
+            sim, count = risf(
+                z,
+                zhat,
+                max_range,
+                sigma0=o.risf.sigma0,
+                sigma_per_metre=o.risf.sigma_per_metre,
+                skip_max_range=o.skip_max_range,
+            )
+            if self.mode == "global":
+                exponent: float | FloatArray = o.risf.global_exponent
+            else:
+                exponent = o.risf.exponent if o.risf.exponent is not None else count
+            log_w = exponent * np.log(sim + 1e-12)
+            mean_lik = float(np.mean(sim))
+            if o.sensor_model == "risf_asf":
+                lines = detect_lines(scan, self._hough).lines
+                polygonal = bool(lines)
+                if polygonal:
+                    log_w = log_w + self._log_asf(scan, laser_poses, log_w, lines)
+        if o.alpha_slow > 0 and o.alpha_fast > 0:
+            self._w_slow += o.alpha_slow * (mean_lik - self._w_slow)
+            self._w_fast += o.alpha_fast * (mean_lik - self._w_fast)
+        log_total = np.log(self.weights + 1e-300) + log_w
+        w = np.exp(log_total - log_total.max())
+        self.weights = w / w.sum()
+        best = int(np.argmax(self.weights))
+        ess = effective_sample_size(self.weights)
+        self._figures = {"ess": ess, "polygonal": float(polygonal), "mean_similarity": mean_lik}
+        if zhat is not None:
+            self._best_zhat = (z, angles, np.asarray(zhat[best], dtype=np.float64), max_range)
+        else:
+            self._best_zhat = None
+        if self.options.estimate == "mean" or self._best_zhat is None:
+            pose = self._estimate_pose()
+            zh = self.raycaster.ranges(compose(pose, offset)[None, :], angles, max_range)[0]
+            self._best_zhat = (z, angles, np.asarray(zh, dtype=np.float64), max_range)
+        self._figures["reliability"] = agreement_ratio(
+            z, self._best_zhat[2], max_range, o.reliability_tolerance
+        )
+        if ess < o.resample_threshold * len(self.particles):
+            self._resample()
+
+    def _log_asf(
+        self,
+        scan: LaserScan,
+        laser_poses: FloatArray,
+        log_w: FloatArray,
+        lines: tuple[Any, ...],
+    ) -> FloatArray:
+        """The log ASF of the best ``asf_top_k`` samples; the rest get the lowest of those."""
+        o = self.options
+        k = min(o.asf_top_k, len(laser_poses))
+        top = np.argpartition(-log_w, k - 1)[:k]
+        full = beam_subset(scan.n_beams, 181)
+        angles = scan.angles[full]
+        zhat = self.raycaster.ranges(laser_poses[top], angles, float(scan.max_range))
+        sigma = math.radians(o.asf_sigma_deg)
+        asf = np.empty(k)
+        for i in range(k):
+            simulated = LaserScan(
+                timestamp=scan.timestamp,
+                ranges=np.asarray(zhat[i], dtype=np.float64),
+                angle_min=float(angles[0]),
+                angle_increment=float(scan.angle_increment * (full[1] - full[0]))
+                if len(full) > 1
+                else scan.angle_increment,
+                max_range=scan.max_range,
+            )
+            asf[i] = angle_similarity(lines, detect_lines(simulated, self._hough).lines, sigma)
+        out = np.full(len(laser_poses), math.log(max(ASF_FLOOR, float(asf.min()))))
+        out[top] = np.log(asf)
+        return out
+
+    def _resample(self) -> None:
+        o = self.options
+        n_target = o.global_samples if self.mode == "global" else o.tracking_samples
+        if o.kld.enabled:
+            n_target = self._kld_count(n_target)
+        idx = low_variance_resample(self.weights, n_target, self.rng)
+        particles = self.particles[idx]
+        inject = 0.0
+        if self.mode == "global":
+            inject = o.global_injection
+        if o.alpha_slow > 0 and o.alpha_fast > 0 and self._w_slow > 0:
+            inject = max(inject, 1.0 - self._w_fast / self._w_slow)
+        n_new = round(inject * n_target)
+        if n_new:
+            replace = self.rng.choice(n_target, n_new, replace=False)
+            particles[replace] = self.uniform_samples(n_new)
+        self.particles = particles
+        self.weights = np.full(n_target, 1.0 / n_target)
+
+    def _kld_count(self, n_max: int) -> int:
+        """Samples KLD-sampling asks for, from the bins the current belief occupies."""
+        k = self.options.kld
+        probe = self.particles[low_variance_resample(self.weights, n_max, self.rng)]
+        bins = np.column_stack(
+            [
+                np.floor(probe[:, 0] / k.bin_xy),
+                np.floor(probe[:, 1] / k.bin_xy),
+                np.floor(probe[:, 2] / math.radians(k.bin_theta_deg)),
+            ]
+        ).astype(np.int64)
+        _, first = np.unique(bins, axis=0, return_index=True)
+        occupied = np.zeros(n_max, dtype=np.int64)
+        occupied[np.sort(first)] = 1
+        k_at = np.cumsum(occupied)
+        for n in range(k.min_samples, n_max + 1):
+            if n >= kld_sample_count(int(k_at[n - 1]), k.error, k.z):
+                return n
+        return n_max
+
+    def _estimate_pose(self) -> FloatArray:
+        if self.options.estimate == "max_weight":
+            return np.asarray(self.particles[int(np.argmax(self.weights))], dtype=np.float64)
+        w = self.weights
+        mean_xy = (self.particles[:, :2] * w[:, None]).sum(axis=0)
+        theta = math.atan2(
+            float((np.sin(self.particles[:, 2]) * w).sum()),
+            float((np.cos(self.particles[:, 2]) * w).sum()),
+        )
+        return np.array([mean_xy[0], mean_xy[1], theta])
+
+    def covariance(self) -> FloatArray:
+        """``(3, 3)`` weighted covariance of the samples (heading deviations wrapped)."""
+        w = self.weights
+        mean = self._mean()
+        d = self.particles - mean[None, :]
+        d[:, 2] = wrap_angle(d[:, 2])
+        return np.asarray((d * w[:, None]).T @ d, dtype=np.float64)
+
+    def _mean(self) -> FloatArray:
+        w = self.weights
+        xy = (self.particles[:, :2] * w[:, None]).sum(axis=0)
+        theta = math.atan2(
+            float((np.sin(self.particles[:, 2]) * w).sum()),
+            float((np.cos(self.particles[:, 2]) * w).sum()),
+        )
+        return np.array([xy[0], xy[1], theta])
+
+    def estimate(self) -> Estimate:
+        """Pose (max-probability sample or mean), covariance, samples and figures."""
+        cov = self.covariance()
+        spread_m2 = float(cov[0, 0] + cov[1, 1])
+        figures = dict(self._figures)
+        figures.update(
+            v_s_m2=spread_m2,
+            v_s_mm2=spread_m2 * 1e6,
+            n_samples=float(len(self.particles)),
+            global_mode=float(self.mode == "global"),
+        )
+        return Estimate(
+            pose=Pose2D.from_array(self._estimate_pose()),
+            covariance=cov,
+            samples=self.particles.copy(),
+            weights=self.weights.copy(),
+            figures=figures,
+        )
+
+    def set_sample_mode(self, mode: SampleMode) -> None:
+        """Switch regime: global grows the set with uniform samples; tracking shrinks it."""
+        if mode == self.mode:
+            return
+        o = self.options
+        self.mode = mode
+        n = len(self.particles)
+        if mode == "global" and n < o.global_samples:
+            extra = self.uniform_samples(o.global_samples - n)
+            keep_mass = n / o.global_samples
+            self.particles = np.vstack([self.particles, extra])
+            self.weights = np.concatenate(
+                [self.weights * keep_mass, np.full(len(extra), (1 - keep_mass) / len(extra))]
+            )
+        elif mode == "tracking" and n > o.tracking_samples:
+            idx = low_variance_resample(self.weights, o.tracking_samples, self.rng)
+            self.particles = self.particles[idx]
+            self.weights = np.full(o.tracking_samples, 1.0 / o.tracking_samples)
+
+    def anchor(self, pose: Pose2D, covariance: FloatArray) -> None:
+        """Restart tracking around a known pose with the given covariance."""
+        std = np.sqrt(np.clip(np.diag(np.asarray(covariance, dtype=np.float64)), 1e-8, None))
+        self.mode = "tracking"
+        self.particles = self._around(
+            np.asarray(pose, dtype=np.float64), std, self.options.tracking_samples
+        )
+        self.weights = np.full(len(self.particles), 1.0 / len(self.particles))
+
+    # ------------------------------------------------------------------ monitor support
+    def agreement_at(self, pose: Pose2D, scan: LaserScan) -> float:
+        """Share of the scan's beams agreeing with the map seen from ``pose`` (robot pose).
+
+        The smart-localization monitors use it for the corruption ratio at the
+        odometry-predicted pose (corruption = 1 - agreement).
+        """
+        idx = beam_subset(scan.n_beams, self.options.beams)
+        z = np.asarray(scan.ranges[idx], dtype=np.float64)
+        laser = compose(np.asarray(pose, dtype=np.float64), self._laser_offset_for(scan))
+        zhat = self.raycaster.ranges(laser[None, :], scan.angles[idx], float(scan.max_range))[0]
+        return agreement_ratio(
+            z,
+            np.asarray(zhat, dtype=np.float64),
+            float(scan.max_range),
+            self.options.reliability_tolerance,
+        )

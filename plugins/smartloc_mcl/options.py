@@ -1,0 +1,128 @@
+"""Options of the Monte Carlo localizer (the ``mcl`` block of a robot config).
+
+Defaults marked [S] are stated in seed 001, [R] rebuilt from Probabilistic Robotics / nav2
+AMCL, [G] reasoned defaults (see docs/mcl.md).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from smartloc.maps.likelihood import LikelihoodFieldOptions
+
+__all__ = ["KldOptions", "MclOptions", "MotionNoise", "RisfOptions"]
+
+
+class MotionNoise(BaseModel):
+    """The standard odometry noise model (Thrun et al., sample_motion_model_odometry) [R]."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    alpha1: float = Field(0.05, ge=0, description="Rotation noise from rotation (rad²/rad²).")
+    alpha2: float = Field(0.05, ge=0, description="Rotation noise from translation (rad²/m²).")
+    alpha3: float = Field(0.05, ge=0, description="Translation noise from translation (m²/m²).")
+    alpha4: float = Field(0.05, ge=0, description="Translation noise from rotation (m²/rad²).")
+    min_translation_std: float = Field(
+        0.005, ge=0, description="Floor of the translation noise std per cycle, metres [G]."
+    )
+    min_rotation_std: float = Field(
+        0.005, ge=0, description="Floor of the rotation noise std per cycle, radians [G]."
+    )
+
+
+class RisfOptions(BaseModel):
+    """Range-image similarity function (ALGORITHMS II.2) [G]."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    sigma0: float = Field(0.03, gt=0, description="Base range tolerance sigma_0, metres [G].")
+    sigma_per_metre: float = Field(
+        0.05, ge=0, description="Tolerance growth with the expected range (m per m) [G]."
+    )
+    exponent: float | None = Field(
+        None,
+        gt=0,
+        description="Tracking mode: weight = RISF ** exponent; None uses the number of beams "
+        "compared, so the weight sharpens like a product of per-beam terms [G].",
+    )
+    global_exponent: float = Field(
+        5.0,
+        gt=0,
+        description="Global mode: the exponent while the robot is not localized; lower keeps "
+        "sparse samples from collapsing onto a look-alike place [G].",
+    )
+
+
+class KldOptions(BaseModel):
+    """KLD-sampling (Fox 2003), as nav2 AMCL: the sample count adapts to the belief's spread."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    enabled: bool = Field(False, description="Adapt the sample count by KLD-sampling.")
+    error: float = Field(0.05, gt=0, description="Allowed KL divergence (nav2 pf_err).")
+    z: float = Field(0.99, gt=0, lt=1, description="Quantile of the bound (nav2 pf_z).")
+    bin_xy: float = Field(0.5, gt=0, description="Histogram bin size in x and y, metres.")
+    bin_theta_deg: float = Field(10.0, gt=0, description="Histogram bin size in heading, deg.")
+    min_samples: int = Field(200, ge=10, description="Fewest samples.")
+
+
+class MclOptions(BaseModel):
+    """Monte Carlo localization with the paper's RISF/ASF weights or a likelihood field."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    global_samples: int = Field(1000, ge=10, description="Samples for global localization [S].")
+    tracking_samples: int = Field(300, ge=10, description="Samples while tracking [G].")
+    sensor_model: Literal["risf", "risf_asf", "likelihood_field"] = Field(
+        "risf_asf",
+        description="risf: RISF alone; risf_asf: RISF x ASF where the Hough gate says the "
+        "scan is polygonal, RISF elsewhere [S]; likelihood_field: the nav2 AMCL endpoint model.",
+    )
+    beams: int = Field(60, ge=4, description="Beams used per update (evenly subsampled) [G].")
+    skip_max_range: bool = Field(
+        True, description="RISF: skip beams at max range in both scan and expectation [G]."
+    )
+    risf: RisfOptions = Field(default_factory=RisfOptions)
+    asf_sigma_deg: float = Field(2.0, gt=0, description="ASF angle tolerance sigma_theta [G].")
+    asf_top_k: int = Field(
+        50, ge=1, description="ASF is evaluated on the best K samples by RISF (speed) [G]."
+    )
+    likelihood_field: LikelihoodFieldOptions = Field(default_factory=LikelihoodFieldOptions)
+    motion: MotionNoise = Field(default_factory=MotionNoise)
+    resample_threshold: float = Field(
+        0.5, gt=0, le=1, description="Resample when ESS < threshold x N (fraction) [R]."
+    )
+    global_injection: float = Field(
+        0.05,
+        ge=0,
+        le=1,
+        description="In global mode, fraction of samples redrawn over free space at each "
+        "resampling, so a kidnapped robot can be found again [G].",
+    )
+    alpha_slow: float = Field(
+        0.0, ge=0, le=1, description="Augmented MCL long-term average rate; 0 disables [R]."
+    )
+    alpha_fast: float = Field(
+        0.0, ge=0, le=1, description="Augmented MCL short-term average rate; 0 disables [R]."
+    )
+    kld: KldOptions = Field(default_factory=KldOptions)
+    estimate: Literal["max_weight", "mean"] = Field(
+        "max_weight", description="Published pose: the maximum-probability sample [S] or mean."
+    )
+    reliability_tolerance: float = Field(
+        0.10, gt=0, description="A beam agrees when |z - ẑ| < tolerance x ẑ (fraction) [S]."
+    )
+    raycast_method: Literal["auto", "exact", "edt", "lut"] = Field(
+        "auto", description="Ray casting method for expected ranges (see docs/maps.md)."
+    )
+    raycast_memory_mb: float = Field(
+        512.0, gt=0, description="Memory budget of a ray-casting lookup table, MiB."
+    )
+    initial_pose: tuple[float, float, float] | None = Field(
+        None, description="Start tracking at this pose (x m, y m, theta rad) instead of globally."
+    )
+    initial_std: tuple[float, float, float] = Field(
+        (0.1, 0.1, 0.05), description="Spread around initial_pose (m, m, rad)."
+    )
