@@ -384,3 +384,14 @@ def test_cycles_end_stable_and_replay_exactly(case: tuple[Any, Marking], events:
         m = fire(cnet, m, t)
     assert m == step.marking
     assert tuple(t for _, ts in step.by_event for t in ts) == step.fired
+
+
+def test_docs_engine_examples_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    import doctest
+
+    from tests.conftest import REPO
+
+    monkeypatch.chdir(REPO)  # the examples use paths relative to the checkout
+    result = doctest.testfile(str(REPO / "docs" / "engine.md"), module_relative=False)
+    assert result.attempted >= 15
+    assert result.failed == 0
