@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import shlex
 from pathlib import Path
 
+import pytest
 from click.testing import CliRunner
 
 from smartloc.cli import main
@@ -76,8 +78,6 @@ def test_check_plain_pt(tmp_path: Path) -> None:
 
 def test_check_shipped_net() -> None:
     if not SHIPPED.is_file():
-        import pytest
-
         pytest.skip("nets/smart_localization.yaml not written yet")
     code, out, _ = run("check", str(SHIPPED))
     assert code == 0, out
@@ -136,3 +136,20 @@ def test_help_has_examples() -> None:
         code, out, _ = run(sub, "--help")
         assert code == 0
         assert f"smartloc net {sub} nets/smart_localization.yaml" in out
+
+
+def test_cli_doc_transcripts(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The `net check` examples of docs/cli.md print exactly what the page shows."""
+    monkeypatch.chdir(REPO)
+    text = (REPO / "docs" / "cli.md").read_text(encoding="utf-8")
+    blocks = [b.split("\n", 1)[1] for b in text.split("```")[1::2] if b.startswith("console")]
+    checked = 0
+    for block in blocks:
+        command, _, shown = block.partition("\n")
+        args = shlex.split(command.removeprefix("$ "))
+        if args[:3] != ["smartloc", "net", "check"]:
+            continue
+        result = CliRunner(env={"COLUMNS": "200"}).invoke(main, args[1:])
+        assert result.stdout == shown, command
+        checked += 1
+    assert checked == 2

@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -12,6 +14,7 @@ from smartloc.net.io import load_net, save_net
 from smartloc.net.model import Net
 from smartloc.net.validate import check_net
 from smartloc.net.yaml_io import SCHEMA_URL, dump_net_yaml, load_net_yaml, parse_net_yaml
+from smartloc.yamlfile import load_yaml
 from tests.net.golden.update import GOLDEN, broken_cases, render
 
 REPO = Path(__file__).resolve().parents[2]
@@ -247,3 +250,44 @@ def test_round_trip(net: Net) -> None:
     assert check_net(net) == []
     text_out = dump_net_yaml(net)
     assert parse_net_yaml(text_out, "roundtrip.yaml") == net
+
+
+# --------------------------------------------------------------------------- docs examples
+
+DOC = REPO / "docs" / "net-format.md"
+
+
+def _blocks(lang: str) -> list[str]:
+    parts = DOC.read_text(encoding="utf-8").split("```")
+    return [p.split("\n", 1)[1] for p in parts[1::2] if p.split("\n", 1)[0].strip() == lang]
+
+
+def test_docs_yaml_examples_parse() -> None:
+    full = [b for b in _blocks("yaml") if "format: 1" in b]
+    assert full, "docs/net-format.md should hold a complete example net"
+    for block in full:
+        assert check_net(parse_net_yaml(block, "docs-example.yaml")) == []
+
+    def has_data(block: str) -> bool:
+        return any(line.strip() and not line.lstrip().startswith("#") for line in block.split("\n"))
+
+    fragments = [b for b in _blocks("yaml") if "format: 1" not in b and has_data(b)]
+    assert len(fragments) >= 3
+    for block in fragments:  # fragments are valid YAML with no duplicate keys
+        assert load_yaml(block, filename="fragment.yaml").data
+
+
+def test_docs_python_example_runs() -> None:
+    (code,) = _blocks("python")
+    result = subprocess.run(
+        [sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=60
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.startswith("smart_localization 12 ")
+
+
+def test_docs_console_examples_match() -> None:
+    text = DOC.read_text(encoding="utf-8")
+    expected = (GOLDEN / "several_errors.expected").read_text().splitlines()
+    for line in expected[:3]:
+        assert f"  tests/net/golden/{line}" in text
