@@ -31,6 +31,11 @@ __all__ = [
 LUT_NO_HIT = 65535
 
 _SQRT2 = math.sqrt(2.0)
+_HALF_SQRT2 = 0.5 * math.sqrt(2.0)
+#: Shortest jump worth taking, cells; below it the ray steps cell by cell.
+_MIN_JUMP = 2.0
+#: Distance (cells, at a cell centre) above which cell-by-cell stepping hands back to jumps.
+_LEAVE_TRAVERSAL = 4.0 + _SQRT2
 _BIG = 1e300
 
 
@@ -177,8 +182,12 @@ def _edt_ray(
     tdx = abs(1.0 / dx) if dx != 0.0 else _BIG
     tdy = abs(1.0 / dy) if dy != 0.0 else _BIG
     while True:
-        safe = dist[iy, ix] - _SQRT2
-        if safe > 1.0:
+        pu = u + t * dx
+        pv = v + t * dy
+        cu = pu - (ix + 0.5)
+        cv = pv - (iy + 0.5)
+        safe = dist[iy, ix] - math.sqrt(cu * cu + cv * cv) - _HALF_SQRT2
+        if safe > _MIN_JUMP:
             # Jump through empty space.
             t += safe
             if t >= max_cells:
@@ -218,7 +227,7 @@ def _edt_ray(
                 return max_cells
             if blocked[iy, ix]:
                 return float(t)
-            if dist[iy, ix] > 3.0 + _SQRT2:
+            if dist[iy, ix] > _LEAVE_TRAVERSAL:
                 break
 
 

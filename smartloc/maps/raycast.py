@@ -40,11 +40,13 @@ __all__ = [
     "EdtRayCaster",
     "ExactRayCaster",
     "LutRayCaster",
+    "Method",
     "RayCastOptions",
     "RayCaster",
     "make_raycaster",
 ]
 
+#: The ray-casting methods :func:`make_raycaster` knows.
 Method = Literal["auto", "exact", "edt", "lut"]
 F32 = npt.NDArray[np.float32]
 F64 = npt.NDArray[np.float64]
