@@ -120,6 +120,17 @@ def test_cyclic_reference_is_an_error() -> None:
     assert diag.message == "the references r1 -> r2 -> r1 form a cycle"
 
 
+def test_a_broken_reference_is_reported_once_used_or_not() -> None:
+    body = """<page id="g"><place id="p"/><transition id="t"/><transition id="u"/>
+      <referencePlace id="r" ref="gone"/><referencePlace id="r2" ref="r"/>
+      <referencePlace id="unused" ref="nowhere"/>
+      <arc id="a" source="r" target="t"/><arc id="b" source="r2" target="u"/></page>"""
+    assert _messages(_error(_doc(body))) == [
+        "referencePlace 'r' refers to 'gone', which does not exist",
+        "referencePlace 'unused' refers to 'nowhere', which does not exist",
+    ]
+
+
 def test_reference_to_the_wrong_kind_is_an_error() -> None:
     body = """<page id="g"><transition id="t"/><place id="p"/>
       <referencePlace id="r" ref="t"/><arc id="a" source="r" target="t"/></page>"""

@@ -106,6 +106,7 @@ class _Reader:
         self.warnings: list[Diagnostic] = []
         #: PIPE conventions: an empty marking means 0, an arc without a value weighs 1.
         self.empty_is_default = False
+        self._resolved: dict[str, tuple[str, str] | None] = {}
 
     # ----------------------------------------------------------------- diagnostics
     def error(
@@ -124,8 +125,8 @@ class _Reader:
         return Diagnostic(
             message,
             file=self.filename,
-            line=node.line if node else None,
-            column=node.column if node else None,
+            line=node.line if node is not None else None,
+            column=node.column if node is not None else None,
             hint=hint,
             element=element,
         )
@@ -255,7 +256,16 @@ class _Reader:
 
     # ----------------------------------------------------------------- references
     def resolve(self, element_id: str, nodes: Mapping[str, _Node]) -> tuple[str, str] | None:
-        """Follow reference nodes to (kind, id) of a place or transition; None on error."""
+        """Follow reference nodes to (kind, id) of a place or transition; None on error.
+
+        Each node is resolved once, so a broken reference is reported once however many arcs
+        use it.
+        """
+        if element_id not in self._resolved:
+            self._resolved[element_id] = self._follow(element_id, nodes)
+        return self._resolved[element_id]
+
+    def _follow(self, element_id: str, nodes: Mapping[str, _Node]) -> tuple[str, str] | None:
         chain = [element_id]
         node = nodes[element_id]
         while node.kind.startswith("reference"):
@@ -270,6 +280,8 @@ class _Reader:
                 )
                 return None
             if target in chain:
+                for member in chain[chain.index(target) :]:
+                    self._resolved[member] = None  # one report for the whole cycle
                 cycle = " -> ".join([*chain[chain.index(target) :], target])
                 self.error(
                     nodes[element_id].xml,
@@ -297,6 +309,8 @@ class _Reader:
                     chain[-1],
                 )
                 return None
+            if target in self._resolved:
+                return self._resolved[target]  # already followed (and reported if broken)
             chain.append(target)
             node = next_node
         return node.kind, chain[-1]
@@ -446,6 +460,9 @@ def parse_pnml(
     for tid, parsed in t_ext.items():
         arcs[tid]["read"].update(parsed.read)
         arcs[tid]["inhibit"].update(parsed.inhibit)
+    for element_id, entry in collected.nodes.items():
+        if entry.kind.startswith("reference"):
+            reader.resolve(element_id, collected.nodes)  # report broken ones, used or not
     for arc in collected.arcs:
         _read_arc(reader, arc, collected.nodes, arcs, positions, arc_positions)
 
