@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from smartloc.errors import FormulaError, NetFileError
@@ -12,7 +13,7 @@ from smartloc.net.behaviour_graph import BehaviourOptions, cycles_from_patterns
 from smartloc.net.io import load_net
 from smartloc.net.model import Net, Property
 from smartloc.net.verify import PropertyResult, VerifyOptions, verify_file, verify_net
-from tests.conftest import REPO
+from tests.conftest import REPO, shared_file
 
 SHIPPED = sorted(p for p in (REPO / "nets").iterdir() if p.suffix in (".yaml", ".yml", ".pnml"))
 EXAMPLES = REPO / "docs" / "examples"
@@ -228,3 +229,93 @@ def test_report_json_shape() -> None:
         "fired": ["t3", "t11"],
         "marking": {"P2": 1, "P3": 1, "P5": 1, "P9": 1, "P12": 1},
     }
+
+
+# ---------------------------------------------------------------------- MCC oracles
+MCC_SMALL = [
+    "ERK-PT-000001",
+    "Eratosthenes-PT-010",
+    "ResAllocation-PT-R003C003",
+    "CircadianClock-PT-000001",
+    "DatabaseWithMutex-PT-02",
+    "TokenRing-PT-005",
+    "CircularTrains-PT-012",
+    "Philosophers-PT-000005",
+    "SimpleLoadBal-PT-02",
+    "DrinkVendingMachine-PT-02",
+    "HouseConstruction-PT-00002",
+    "Railroad-PT-005",
+]
+
+
+#: Oracle entries that do not apply to the P/T model in ../shared/data (checked by hand):
+#: the MCC explanations say "false for the colored net, true for its unfolded P/T nets"
+#: (DatabaseWithMutex SAFE) and "true in the colored version, false in the P/T unfolding"
+#: (TokenRing LIVE); SimpleLoadBal-PT-02's graph has exactly the oracle's 832 states and is
+#: strongly connected, hence reversible, although the CSV says false (no explanation given).
+ORACLE_CAVEATS = {
+    ("DatabaseWithMutex-PT-02", "safe"),
+    ("TokenRing-PT-005", "live"),
+    ("SimpleLoadBal-PT-02", "reversible"),
+}
+
+
+def mcc_oracle(model: str) -> dict[str, str]:
+    import csv
+
+    path = shared_file("pnml/expected.csv")
+    with path.open(encoding="utf-8") as fh:
+        rows = {row["model"]: row for row in csv.DictReader(fh)}
+    return rows[model]
+
+
+@pytest.mark.parametrize("model", MCC_SMALL)
+def test_shortcuts_match_the_mcc_verdicts(model: str) -> None:
+    """safe / deadlock_free / reversible / live(t) for all t on the plain graph against the
+    Model Checking Contest's verdicts; a deadlock counterexample replays through the engine."""
+    from smartloc.net.compiled import compile_net
+    from smartloc.net.ctl import to_text
+    from smartloc.net.ctl.ast import Shortcut
+    from smartloc.net.engine import enabled, fire, initial_marking, marking_to_dict
+
+    oracle = mcc_oracle(model)
+    net = load_net(shared_file(f"pnml/{model}/model.pnml"), closure_checks=False)
+    live_all = " & ".join(to_text(Shortcut("live", t)) for t in net.transition_ids)
+    props = [
+        Property(name="safe", formula="safe", graph="plain"),
+        Property(name="deadlock_free", formula="deadlock_free", graph="plain"),
+        Property(name="reversible", formula="reversible", graph="plain"),
+        Property(name="live", formula=live_all, graph="plain"),
+    ]
+    report = verify_net(net, properties=props)
+    assert report.graphs["plain"].states == int(oracle["states"])
+    got = by_name(report.properties)
+    truth = {
+        "safe": oracle["safe"],
+        "deadlock_free": {"true": "false", "false": "true"}.get(oracle["deadlock"], "unknown"),
+        "reversible": oracle["reversible"],
+        "live": oracle["live"],
+    }
+    for name, value in truth.items():
+        if value != "unknown" and (model, name) not in ORACLE_CAVEATS:
+            assert got[name].holds == (value == "true"), name
+    # Independent check of reversibility: every state reaches M0 <=> one strong component.
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from smartloc.net.reachability import explore
+
+    rg = explore(compile_net(net))
+    n = rg.n_states
+    adj = csr_matrix((np.ones(rg.n_edges), (rg.edge_src, rg.edge_dst)), shape=(n, n))
+    strong, _ = connected_components(adj, directed=True, connection="strong")
+    assert got["reversible"].holds == (strong == 1)
+    dl = got["deadlock_free"]
+    if not dl.holds:
+        cnet = compile_net(net)
+        m = initial_marking(cnet)
+        for step in dl.trace[1:]:
+            (t,) = step.fired
+            m = fire(cnet, m, t)
+            assert marking_to_dict(cnet, m) == step.marking
+        assert enabled(cnet, m) == ()
