@@ -114,8 +114,10 @@ def test_pipe_export_lists_what_pipe_cannot_show(tmp_path: Path) -> None:
 
 
 def _doc_examples() -> list[tuple[list[str], list[str]]]:
-    """``(argv, expected output lines)`` of every ``$ smartloc net convert`` in docs/pnml.md."""
-    text = (REPO / "docs" / "pnml.md").read_text(encoding="utf-8")
+    """``(argv, expected output lines)`` of every ``$ smartloc net convert`` in the docs."""
+    text = "\n".join(
+        (REPO / "docs" / page).read_text(encoding="utf-8") for page in ("pnml.md", "cli.md")
+    )
     out: list[tuple[list[str], list[str]]] = []
     for block in re.findall(r"```console\n(.*?)```", text, re.S):
         for chunk in re.split(r"^\$ ", block, flags=re.M)[1:]:
@@ -131,7 +133,7 @@ def test_the_documented_examples_run_as_shown(
 ) -> None:
     monkeypatch.chdir(REPO)
     examples = _doc_examples()
-    assert len(examples) >= 4
+    assert len(examples) >= 5
     for args, expected in examples:
         source, target, *options = args
         if source == "broken.pnml":
@@ -155,4 +157,4 @@ def test_the_documented_examples_run_as_shown(
             line.strip().replace(str(out_path), target).replace(source_arg, source)
             for line in result.output.splitlines()
         ]
-        assert got == expected, f"docs/pnml.md example {args} now prints:\n" + "\n".join(got)
+        assert got == expected, f"docs example {args} now prints:\n" + "\n".join(got)
