@@ -197,7 +197,12 @@ def _subdoc(doc: LocatedYaml, prefix: KeyPath) -> LocatedYaml:
     n = len(prefix)
     data: Any = doc.data
     for part in prefix:
-        data = data.get(part, {}) if isinstance(data, dict) else {}
+        if isinstance(data, dict):
+            data = data.get(part, {})
+        elif isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
+            data = data[part]
+        else:
+            data = {}
     return LocatedYaml(
         data=data,
         filename=doc.filename,
