@@ -82,6 +82,8 @@ def bfs_chunk(
     word: np.ndarray,
     shift: np.ndarray,
     fmask: np.ndarray,
+    req_mask: np.ndarray,
+    zero_mask: np.ndarray,
     need_ptr: np.ndarray,
     need_place: np.ndarray,
     need_val: np.ndarray,
@@ -101,6 +103,10 @@ def bfs_chunk(
     """Expand states from ``counters[1]`` on; see the module docstring.
 
     ``counters`` is ``[n_states, head, n_edges, overflow_place]`` and is updated in place.
+    ``req_mask[t]`` holds the bits that must be set (one-bit fields of places ``t`` needs one
+    token in) and ``zero_mask[t]`` the fields that must be zero (inhibitor arcs of weight 1):
+    two word tests per word decide most transitions. ``need_*`` and ``inh_*`` list the other
+    arcs, ``(place, tokens)``.
     ``lim_*`` lists, per transition, ``(place, limit)``: enabled only while ``M[p] <= limit``
     (capacities). ``ovf_*`` lists ``(place, limit)`` for the field widths: an enabled
     transition with ``M[p] > limit`` would overflow the field of ``p``; the kernel then stops
@@ -113,10 +119,8 @@ def bfs_chunk(
     head = counters[1]
     n_edges = counters[2]
     n_tr = need_ptr.shape[0] - 1
-    n_places = word.shape[0]
     W = keys.shape[1]
     tmask = np.uint64(table.shape[0] - 1)
-    m = np.zeros(n_places, dtype=np.int64)
     succ = np.zeros(W, dtype=np.uint64)
     status = STATUS_DONE
     while head < n_states:
@@ -131,32 +135,40 @@ def bfs_chunk(
             status = STATUS_BUFFER_FULL
             break
         row = keys[head]
-        for p in range(n_places):
-            m[p] = np.int64((row[word[p]] >> shift[p]) & fmask[p])
         stop = False
         for t in range(n_tr):
             ok = True
+            for w in range(W):
+                if (row[w] & req_mask[t, w]) != req_mask[t, w] or (row[w] & zero_mask[t, w]):
+                    ok = False
+                    break
+            if not ok:
+                continue
             for k in range(need_ptr[t], need_ptr[t + 1]):
-                if m[need_place[k]] < need_val[k]:
+                p = need_place[k]
+                if np.int64((row[word[p]] >> shift[p]) & fmask[p]) < need_val[k]:
                     ok = False
                     break
             if not ok:
                 continue
             for k in range(inh_ptr[t], inh_ptr[t + 1]):
-                if m[inh_place[k]] >= inh_val[k]:
+                p = inh_place[k]
+                if np.int64((row[word[p]] >> shift[p]) & fmask[p]) >= inh_val[k]:
                     ok = False
                     break
             if not ok:
                 continue
             for k in range(lim_ptr[t], lim_ptr[t + 1]):
-                if m[lim_place[k]] > lim_val[k]:
+                p = lim_place[k]
+                if np.int64((row[word[p]] >> shift[p]) & fmask[p]) > lim_val[k]:
                     ok = False
                     break
             if not ok:
                 continue
             for k in range(ovf_ptr[t], ovf_ptr[t + 1]):
-                if m[ovf_place[k]] > ovf_val[k]:
-                    counters[3] = ovf_place[k]
+                p = ovf_place[k]
+                if np.int64((row[word[p]] >> shift[p]) & fmask[p]) > ovf_val[k]:
+                    counters[3] = p
                     stop = True
                     status = STATUS_OVERFLOW
                     break

@@ -349,6 +349,17 @@ def _csr(matrix: IntArray, keep: npt.NDArray[np.bool_]) -> tuple[IntArray, IntAr
     return ptr, cols.astype(np.int64), matrix[rows, cols].astype(np.int64)
 
 
+def _masks(layout: PackedLayout, select: npt.NDArray[np.bool_], field: IntArray) -> U64Array:
+    """Per transition, the packed words with ``field[p]`` placed at every selected place."""
+    out = np.zeros((select.shape[0], layout.n_words), dtype=np.uint64)
+    for t in range(select.shape[0]):
+        words = [0] * layout.n_words
+        for p in np.flatnonzero(select[t]):
+            words[int(layout.word[p])] |= int(field[p]) << int(layout.shift[p])
+        out[t] = words
+    return out
+
+
 def _delta(cnet: CompiledNet, layout: PackedLayout) -> U64Array:
     n_tr = cnet.n_transitions
     out = np.zeros((n_tr, layout.n_words), dtype=np.uint64)
@@ -493,8 +504,13 @@ def _run(
 ) -> ReachabilityGraph | int:
     """One exploration with a fixed layout; returns the overflowing place on overflow."""
     n_tr = cnet.n_transitions
-    need_ptr, need_place, need_val = _csr(cnet.need, cnet.need > 0)
-    inh_ptr, inh_place, inh_val = _csr(cnet.inhibit, cnet.inhibit > 0)
+    one_bit = (layout.bits == 1)[None, :]
+    by_bit = (cnet.need == 1) & one_bit  # tested by req_mask
+    by_zero = cnet.inhibit == 1  # tested by zero_mask
+    req_mask = _masks(layout, by_bit, layout.field_max * 0 + 1)
+    zero_mask = _masks(layout, by_zero, layout.field_max)
+    need_ptr, need_place, need_val = _csr(cnet.need, (cnet.need > 0) & ~by_bit)
+    inh_ptr, inh_place, inh_val = _csr(cnet.inhibit, (cnet.inhibit > 0) & ~by_zero)
     finite = (cnet.capacity != UNBOUNDED)[None, :]
     grows = cnet.change > 0
     cap_limit = np.where(finite, cnet.capacity[None, :], 0) - cnet.change
@@ -519,8 +535,10 @@ def _run(
             buf.edge_tr,
             buf.counters,
             layout.word,
-            layout.shift,
+            layout.shift.astype(np.uint64),
             layout.field_max.astype(np.uint64),
+            req_mask,
+            zero_mask,
             need_ptr,
             need_place,
             need_val,

@@ -1,0 +1,335 @@
+"""``smartloc bench reach``: reachability-graph speed on MCC models, side by side with SNAKES.
+
+For each model the whole :func:`~smartloc.net.reachability.explore` call is timed (structural
+bounds from P-invariants, packing, the numba BFS, trimming the arrays), after one untimed
+warm-up that loads the compiled kernels; the state and edge counts are checked against the
+contest's oracle (``expected.csv``). SNAKES's ``StateGraph`` builds the same graphs for the
+models it finishes in reasonable time, and the ratio of the two wall-clock times is reported.
+The exploration is single-threaded (one core); the peak resident memory of the benchmark
+process is reported as an upper bound of the exploration's memory.
+"""
+
+from __future__ import annotations
+
+import csv
+import resource
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from smartloc.bench._timing import result_envelope, stats_from_samples
+from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
+from smartloc.errors import UserError
+
+__all__ = ["ReachBenchOptions", "command", "default_pnml_dir", "run_reach_bench"]
+
+#: Where the MCC models live, relative to the folder holding the checkout.
+DEFAULT_PNML = Path("shared") / "data" / "pnml"
+
+#: Models timed by default (the issue's three).
+DEFAULT_MODELS: tuple[str, ...] = (
+    "Philosophers-PT-000010",
+    "SharedMemory-PT-000010",
+    "Dekker-PT-010",
+)
+
+#: Models also built with SNAKES by default (it takes about 0.2 s and 2 s on them).
+DEFAULT_SNAKES_MODELS: tuple[str, ...] = ("Philosophers-PT-000005", "SharedMemory-PT-000005")
+
+#: The issue's bars.
+BAR_PHILOSOPHERS_STATES_PER_S = 500_000.0
+BAR_SHAREDMEMORY_SECONDS = 10.0
+BAR_MEMORY_MB = 4096.0
+BAR_SNAKES_RATIO = 300.0
+
+
+def default_pnml_dir() -> Path:
+    """``../shared/data/pnml`` beside the checkout."""
+    return Path(__file__).resolve().parents[2].parent / DEFAULT_PNML
+
+
+class ReachBenchOptions(BaseModel):
+    """What ``smartloc bench reach`` measures."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    pnml_dir: Path = Field(
+        default_factory=default_pnml_dir, description="Folder of MCC models (`<Model>/model.pnml`)."
+    )
+    models: tuple[str, ...] = Field(DEFAULT_MODELS, description="Models timed with smartloc.")
+    snakes_models: tuple[str, ...] = Field(
+        DEFAULT_SNAKES_MODELS, description="Models also built with SNAKES StateGraph."
+    )
+    repeat: int = Field(3, ge=1, description="Timed explorations per model (count).")
+
+
+def _expected(pnml_dir: Path) -> dict[str, dict[str, str]]:
+    path = pnml_dir / "expected.csv"
+    if not path.exists():
+        return {}
+    with path.open(encoding="utf-8", newline="") as fh:
+        return {row["model"]: row for row in csv.DictReader(fh)}
+
+
+def _load(pnml_dir: Path, model: str) -> Any:
+    from smartloc.net.pnml import load_pnml
+
+    path = pnml_dir / model / "model.pnml"
+    if not path.exists():
+        raise UserError(f"model {model}: {path} not found; pass --pnml-dir or drop the model")
+    return load_pnml(path)
+
+
+def _peak_rss_mb() -> float:
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    # Linux reports KiB, macOS bytes.
+    return float(peak) / (1024.0 * 1024.0 if sys.platform == "darwin" else 1024.0)
+
+
+def _time_model(cnet: Any, repeat: int) -> tuple[list[float], list[float], Any]:
+    from smartloc.net.reachability import explore
+
+    wall, cpu = [], []
+    graph = None
+    for _ in range(repeat):
+        graph = None  # free the previous graph before building the next
+        t0, c0 = time.perf_counter(), time.process_time()
+        graph = explore(cnet)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return wall, cpu, graph
+
+
+def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
+    """Run the benchmark.
+
+    Args:
+        options: What to measure.
+
+    Returns:
+        The JSON envelope of :func:`smartloc.bench._timing.result_envelope`.
+
+    Raises:
+        UserError: A model file is missing.
+    """
+    from smartloc.net.compiled import compile_net
+    from smartloc.net.reachability import explore
+    from smartloc.net.snakes_bridge import to_snakes
+
+    expected = _expected(options.pnml_dir)
+    t0 = time.perf_counter()
+    warm = _load(
+        options.pnml_dir, options.snakes_models[0] if options.snakes_models else options.models[0]
+    )
+    explore(compile_net(warm), max_states=1000)
+    warmup_s = time.perf_counter() - t0
+
+    models: dict[str, Any] = {}
+    ours: dict[str, float] = {}
+    for model in dict.fromkeys([*options.models, *options.snakes_models]):
+        cnet = compile_net(_load(options.pnml_dir, model))
+        wall, cpu, graph = _time_model(cnet, options.repeat)
+        stats = stats_from_samples(wall)
+        seconds = stats.median_us * 1e-6
+        cpu_seconds = float(np.median(cpu))
+        ours[model] = seconds
+        row = expected.get(model)
+        exact = None
+        if row is not None:
+            exact = graph.n_states == int(row["states"]) and graph.n_edges == int(
+                row["transitions"]
+            )
+        stored = graph.packed.nbytes + graph.parent_edge.nbytes
+        edge_bytes = graph.edge_src.nbytes + graph.edge_dst.nbytes + graph.edge_transition.nbytes
+        models[model] = {
+            "states": graph.n_states,
+            "edges": graph.n_edges,
+            "oracle_states": None if row is None else int(row["states"]),
+            "oracle_edges": None if row is None else int(row["transitions"]),
+            "exact": exact,
+            "seconds_median": round(seconds, 6),
+            "seconds_min": round(stats.min_us * 1e-6, 6),
+            "cpu_seconds_median": round(cpu_seconds, 6),
+            "states_per_s": round(graph.n_states / seconds, 1),
+            "states_per_cpu_s": round(graph.n_states / max(cpu_seconds, 1e-9), 1),
+            "edges_per_s": round(graph.n_edges / seconds, 1),
+            "words_per_state": graph.layout.n_words,
+            "bytes_per_state": round(stored / graph.n_states, 2),
+            "bytes_per_edge": round(edge_bytes / max(1, graph.n_edges), 2),
+            "graph_mb": round((stored + edge_bytes) / 2**20, 2),
+            "repeat": options.repeat,
+        }
+        del graph
+
+    snakes: dict[str, Any] = {}
+    for model in options.snakes_models:
+        from snakes.nets import StateGraph
+
+        net = _load(options.pnml_dir, model)
+        t1 = time.perf_counter()
+        sg = StateGraph(to_snakes(net))
+        sg.build()
+        snakes_s = time.perf_counter() - t1
+        n = len(sg)
+        snakes[model] = {
+            "states": n,
+            "snakes_seconds": round(snakes_s, 4),
+            "snakes_states_per_s": round(n / snakes_s, 1),
+            "smartloc_seconds": round(ours[model], 6),
+            "ratio": round(snakes_s / ours[model], 1),
+            "same_states": n == models[model]["states"],
+        }
+
+    peak_mb = _peak_rss_mb()
+    bars: dict[str, Any] = {}
+    phil = models.get("Philosophers-PT-000010")
+    if phil is not None:
+        bars["philosophers10_states_per_s"] = phil["states_per_s"]
+        bars["philosophers10_states_per_cpu_s"] = phil["states_per_cpu_s"]
+        bars["philosophers10_ok"] = phil["states_per_cpu_s"] >= BAR_PHILOSOPHERS_STATES_PER_S
+    shm = models.get("SharedMemory-PT-000010")
+    if shm is not None:
+        bars["sharedmemory10_seconds"] = shm["seconds_median"]
+        bars["sharedmemory10_cpu_seconds"] = shm["cpu_seconds_median"]
+        bars["sharedmemory10_ok"] = shm["cpu_seconds_median"] < BAR_SHAREDMEMORY_SECONDS
+        bars["peak_rss_mb"] = round(peak_mb, 1)
+        bars["memory_ok"] = peak_mb < BAR_MEMORY_MB
+    for model, s in snakes.items():
+        bars[f"snakes_ratio_{model}"] = s["ratio"]
+        bars[f"snakes_ratio_{model}_ok"] = s["ratio"] >= BAR_SNAKES_RATIO
+    bars["exact_ok"] = all(m["exact"] is not False for m in models.values()) and all(
+        s["same_states"] for s in snakes.values()
+    )
+    results = {
+        "models": models,
+        "snakes": snakes,
+        "bars": bars,
+        "warmup_seconds": round(warmup_s, 3),
+        "peak_rss_mb": round(peak_mb, 1),
+    }
+    params = {
+        "pnml_dir": "../shared/data/pnml"
+        if options.pnml_dir.resolve() == default_pnml_dir().resolve()
+        else str(options.pnml_dir),
+        "models": list(options.models),
+        "snakes_models": list(options.snakes_models),
+        "repeat": options.repeat,
+        "threads": 1,
+    }
+    notes = [
+        "seconds: whole explore() call (P-invariant bounds, packing, BFS), median of repeat;"
+        " cpu_seconds: the process's CPU time over the same call (single-threaded)",
+        "the speed bars are judged on CPU time, which a shared, loaded machine does not"
+        " inflate; wall-clock figures are reported beside them",
+        "ratio: SNAKES StateGraph build time / smartloc explore() time on the same model",
+        f"bars: >= {BAR_PHILOSOPHERS_STATES_PER_S:,.0f} states/s on Philosophers-PT-000010,"
+        f" SharedMemory-PT-000010 in < {BAR_SHAREDMEMORY_SECONDS:.0f} s within"
+        f" {BAR_MEMORY_MB:.0f} MB, >= {BAR_SNAKES_RATIO:.0f} x SNAKES",
+        "peak_rss_mb: the whole benchmark process (an upper bound of one exploration)",
+    ]
+    return result_envelope("reach", results, params=params, notes=notes)
+
+
+def _print_table(result: dict[str, Any]) -> None:
+    from rich.table import Table
+
+    table = Table(title="reachability graph, one core (whole explore() call)")
+    for col in ("model", "states", "edges", "exact", "s", "cpu s", "states/s", "B/state", "MB"):
+        table.add_column(col, justify="left" if col == "model" else "right")
+    for name, m in result["results"]["models"].items():
+        table.add_row(
+            name,
+            f"{m['states']:,}",
+            f"{m['edges']:,}",
+            {True: "yes", False: "NO", None: "-"}[m["exact"]],
+            f"{m['seconds_median']:.3f}",
+            f"{m['cpu_seconds_median']:.3f}",
+            f"{m['states_per_s']:,.0f}",
+            f"{m['bytes_per_state']:.1f}",
+            f"{m['graph_mb']:.1f}",
+        )
+    console = out_console()
+    console.print(table)
+    for name, s in result["results"]["snakes"].items():
+        console.print(
+            f"SNAKES {name}: {s['snakes_seconds']:.3f} s ({s['snakes_states_per_s']:,.0f}"
+            f" states/s), smartloc {s['smartloc_seconds']:.4f} s: x{s['ratio']:,.0f}",
+            markup=False,
+            highlight=False,
+        )
+    console.print(f"peak RSS {result['results']['peak_rss_mb']:.0f} MB", markup=False)
+    for key, value in result["results"]["bars"].items():
+        if key.endswith("_ok"):
+            console.print(f"{key}: {'ok' if value else 'MISSED'}", markup=False)
+
+
+@click.command("reach")
+@click.option(
+    "--pnml-dir",
+    type=click.Path(path_type=Path, file_okay=False),
+    default=None,
+    help="Folder of MCC models [default: ../shared/data/pnml].",
+)
+@click.option(
+    "--model",
+    "models",
+    multiple=True,
+    help="Model to time (repeatable) [default: Philosophers-PT-000010, SharedMemory-PT-000010,"
+    " Dekker-PT-010].",
+)
+@click.option(
+    "--snakes-model",
+    "snakes_models",
+    multiple=True,
+    help="Model also built with SNAKES (repeatable) [default: Philosophers-PT-000005,"
+    " SharedMemory-PT-000005].",
+)
+@click.option("--no-snakes", is_flag=True, help="Skip the SNAKES comparison.")
+@click.option("--repeat", type=int, default=3, show_default=True, help="Timed runs per model.")
+@format_option
+def command(
+    pnml_dir: Path | None,
+    models: Sequence[str],
+    snakes_models: Sequence[str],
+    no_snakes: bool,
+    repeat: int,
+    fmt: str,
+) -> None:
+    """States per second of the reachability graph on MCC models, and the ratio to SNAKES.
+
+    Exits 1 when a number differs from the oracle or a bar is missed (500,000 states/s on
+    Philosophers-PT-000010, SharedMemory-PT-000010 within 10 s and 4 GB, 300 x SNAKES).
+
+    \b
+    Example:
+      smartloc bench reach --format json > reach.json
+      smartloc bench reach --model ERK-PT-000010 --snakes-model ERK-PT-000001 --repeat 5
+    """
+    kwargs: dict[str, Any] = {"repeat": repeat}
+    if pnml_dir is not None:
+        kwargs["pnml_dir"] = pnml_dir
+    if models:
+        kwargs["models"] = tuple(models)
+    if no_snakes:
+        kwargs["snakes_models"] = ()
+    elif snakes_models:
+        kwargs["snakes_models"] = tuple(snakes_models)
+    try:
+        options = ReachBenchOptions(**kwargs)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        raise UserError(f"--{str(first['loc'][0]).replace('_', '-')}: {first['msg']}") from None
+    result = run_reach_bench(options)
+    if fmt == "json":
+        emit_json(result)
+    else:
+        _print_table(result)
+    bars = result["results"]["bars"]
+    if not all(v for k, v in bars.items() if k.endswith("_ok")):
+        raise SystemExit(EXIT_CHECK_FAILED)
