@@ -9,10 +9,10 @@ import click
 from rich.table import Table
 
 from smartloc.cli._common import EXIT_USER_ERROR, emit_json, format_option, out_console
-from smartloc.errors import NetFileError
+from smartloc.errors import Diagnostic, NetFileError
 from smartloc.net.model import ARC_KINDS, Net
 
-__all__ = ["check", "net_summary", "show"]
+__all__ = ["check", "net_summary", "property_formula_problems", "show"]
 
 _PLAIN_PT_HELP = (
     "Skip the closure checks (immediate transitions that would fire forever), for plain P/T"
@@ -29,7 +29,8 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
     """Check net files (YAML or PNML) and list every problem of every file.
 
     Each problem has the file, line and column, the key path, what is wrong and a hint.
-    Exit status 0 when all files are valid, 2 when any is not.
+    Property formulas are parsed and their names checked as ``smartloc verify`` does (not
+    evaluated). Exit status 0 when all files are valid, 2 when any is not.
 
     \b
     Examples:
@@ -43,6 +44,9 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
     for path in files:
         try:
             net = load_net(path, closure_checks=not plain_pt)
+            formula_problems = property_formula_problems(net, path)
+            if formula_problems:
+                raise NetFileError(formula_problems)
         except NetFileError as exc:
             results.append(
                 {
@@ -74,6 +78,50 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
         console.print(f"{len(files) - bad} of {len(files)} files valid", markup=False)
     if any(not r["valid"] for r in results):
         ctx.exit(EXIT_USER_ERROR)
+
+
+def property_formula_problems(net: Net, path: Path) -> list[Diagnostic]:
+    """Every property formula of a net that does not parse or names something unknown.
+
+    The formulas are parsed and their names checked exactly as ``smartloc verify`` does
+    (nothing is evaluated). In a YAML file each problem is located at the formula's text.
+    """
+    if not net.properties:
+        return []
+    from smartloc.errors import FormulaError
+    from smartloc.net.compiled import compile_net
+    from smartloc.net.ctl.grammar import FormulaLocation, parse_formula
+    from smartloc.net.verify import check_formula_names
+    from smartloc.yamlfile import load_yaml
+
+    marks = None
+    lines: list[str] = []
+    if path.suffix.lower() in (".yaml", ".yml"):
+        marks = load_yaml(path, filename=str(path), error_cls=NetFileError).values
+        lines = path.read_text(encoding="utf-8").splitlines()
+    cnet = compile_net(net)
+    problems: list[Diagnostic] = []
+    for i, prop in enumerate(net.properties):
+        key: tuple[str | int, ...] = ("properties", i, "formula")
+        line = column = None
+        mark = marks.get(key) if marks is not None else None
+        if mark is not None:
+            line, column = mark.line, mark.column
+            text = lines[line - 1] if 0 < line <= len(lines) else ""
+            if column - 1 < len(text) and text[column - 1] in "\"'":
+                column += 1  # the formula starts after the opening quote
+            if mark.end_line != mark.line:
+                column = None  # a folded or multi-line scalar: no exact column
+        loc = FormulaLocation(
+            file=str(path), line=line, column=column, path=key, source=f"property {prop.name!r}"
+        )
+        try:
+            formula = parse_formula(prop.formula, loc)
+        except FormulaError as exc:
+            problems.extend(exc.diagnostics)
+            continue
+        problems.extend(check_formula_names(formula, prop.formula, cnet, prop.graph, loc))
+    return problems
 
 
 def _arcs_text(arcs: dict[str, int]) -> str:

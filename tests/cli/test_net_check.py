@@ -115,7 +115,7 @@ def test_show_json_matches_the_net() -> None:
     assert data["immediate"] == ["start", "alarm"]
     assert data["initial_marking"] == {"Idle": 1, "Jobs": 2}
     assert data["places"][1]["actions"] == {"motion": "planned", "say": "Working."}
-    assert data["properties"][0]["formula"] == "bounded: 5"
+    assert data["properties"][0]["formula"] == "bounded(5)"
 
 
 def test_show_invalid_file_is_a_user_error() -> None:
@@ -153,3 +153,25 @@ def test_cli_doc_transcripts(monkeypatch: pytest.MonkeyPatch) -> None:
         assert result.stdout == shown, command
         checked += 1
     assert checked == 2
+
+
+def test_check_parses_property_formulas(tmp_path: Path) -> None:
+    path = tmp_path / "formulas.yaml"
+    path.write_text(
+        "format: 1\n"
+        "places: [{id: P1, tokens: 1}, {id: P2}]\n"
+        "transitions: [{id: t1, event: Go, in: [P1], out: [P2]}]\n"
+        "properties:\n"
+        '  - {name: a, formula: "AG (P1 -> P3)"}\n'
+        "  - {name: b, formula: \"EX[Gone] P2\"}\n"
+        "  - {name: c, formula: AG EF P1, graph: plain}\n"
+    )
+    code, out, _ = run("check", str(path), "--format", "json")
+    assert code == 2
+    errors = json.loads(out)["files"][0]["errors"]
+    assert [(e["line"], e["column"], e["path"], e["element"]) for e in errors] == [
+        (5, 35, "properties[0].formula", "P3"),
+        (6, 28, "properties[1].formula", "Gone"),
+    ]
+    assert "the net has no place 'P3'" in errors[0]["message"]
+    assert errors[1]["hint"] == "did you mean 'Go'?"

@@ -5,4 +5,4 @@ transitions:
   - {id: t1, event: Go, in: [P1]}
 properties:
   - {name: safe, formula: safe}
-  - {name: safe, formula: "bounded: 1"}
+  - {name: safe, formula: "bounded(1)"}

@@ -32,7 +32,7 @@ actions:
   Busy: {motion: planned, say: "Working."}
   Alarm: {say: "Too many jobs!", samples: {global: 500}}
 properties:
-  - {name: bounded, formula: "bounded: 5", graph: plain}
+  - {name: bounded, formula: "bounded(5)", graph: plain}
   - name: no_deadlock
     formula: deadlock_free
     description: The worker never gets stuck.
