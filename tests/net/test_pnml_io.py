@@ -494,6 +494,45 @@ def test_layout_is_layered_from_the_marked_places() -> None:
     assert len(set(pos.values())) == len(pos)
 
 
+def test_given_positions_are_written() -> None:
+    net = _behaviour_net()
+    text = dump_pnml(net, positions={"P1": (5, 7)})
+    assert '<place id="P1">' in text and '<position x="5" y="7"/>' in text
+    assert f'<position x="{layout(net)["t1"][0]}"' in text  # the others keep the layout's
+    spaced = layout(net, origin=(0, 0), spacing=(10, 10))
+    assert spaced["P1"] == (0, 0) and spaced["t1"][0] == 10
+
+
+def test_an_invalid_net_is_still_written_without_loss() -> None:
+    net = Net.model_validate(
+        {
+            "format": 1,
+            "name": "broken",
+            "places": [{"id": "P1"}],
+            "transitions": [{"id": "t1", "event": "E", "in": ["P1"], "read": ["P9"]}],
+            "actions": {"P7": {"say": "hello"}},
+        }
+    )
+    text = dump_pnml(net)
+    assert parse_pnml(text.encode(), "b.pnml", check=False).net == net
+    err = _error(text.encode())
+    assert {d.element for d in err.diagnostics} == {"t1", "P7"}
+    assert dump_pnml(net, dialect="pipe")
+
+
+def test_a_plain_arc_to_a_missing_place_cannot_be_written() -> None:
+    net = Net.model_validate(
+        {
+            "format": 1,
+            "name": "n",
+            "places": [{"id": "P1"}],
+            "transitions": [{"id": "t1", "event": "E", "in": ["P1"], "out": ["P9"]}],
+        }
+    )
+    with pytest.raises(ValueError, match="out arc to 'P9', which is not a place"):
+        dump_pnml(net)
+
+
 def test_writer_refuses_what_xml_cannot_hold() -> None:
     net = Net(format=1, name="n", places=(Place(id="P1", label="bell\x07"),))
     with pytest.raises(ValueError, match="U\\+0007"):

@@ -20,6 +20,8 @@ original net; keep the YAML or standard PNML file as the source.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from smartloc.net.model import Net, Transition
 from smartloc.net.pnml.extensions import xml_attr, xml_text
 from smartloc.net.pnml.layout import layout
@@ -81,16 +83,17 @@ def pipe_losses(net: Net) -> list[str]:
     return out
 
 
-def dump_pipe(net: Net) -> str:
+def dump_pipe(net: Net, *, positions: Mapping[str, tuple[int, int]] | None = None) -> str:
     """The net as a PIPE PNML document (see the module docstring for what is kept).
 
     Args:
         net: The net.
+        positions: ``node id -> (x, y)`` pixels; missing nodes get :func:`~.layout`'s.
 
     Returns:
         The XML text.
     """
-    positions = layout(net)
+    positions = {**layout(net), **(positions or {})}
     net_id = net.name or "net"
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -129,7 +132,7 @@ def dump_pipe(net: Net) -> str:
         ends += [(p, transition.id, w, "inhibitor") for p, w in transition.inhibit.items()]
         ends += [(transition.id, p, w, "normal") for p, w in outputs.items()]
         for source, target, weight, kind in ends:
-            (x0, y0), (x1, y1) = positions[source], positions[target]
+            (x0, y0), (x1, y1) = positions.get(source, (0, 0)), positions.get(target, (0, 0))
             arc_id = f"{source} TO {target}" + (" (inhibitor)" if kind == "inhibitor" else "")
             lines += [
                 f"    <arc id={xml_attr(arc_id)} source={xml_attr(source)}"

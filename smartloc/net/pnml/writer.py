@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Literal
 
@@ -47,7 +48,12 @@ def _name_lines(label: str, indent: str) -> list[str]:
     return [f"{indent}<name><text>{ext.xml_text(label)}</text></name>"]
 
 
-def dump_pnml(net: Net, *, dialect: WriteDialect = "pnml-ptnet") -> str:
+def dump_pnml(
+    net: Net,
+    *,
+    dialect: WriteDialect = "pnml-ptnet",
+    positions: Mapping[str, tuple[int, int]] | None = None,
+) -> str:
     """The net as a PNML document.
 
     Args:
@@ -55,20 +61,31 @@ def dump_pnml(net: Net, *, dialect: WriteDialect = "pnml-ptnet") -> str:
         dialect: ``pnml-ptnet`` (default): the standard P/T grammar plus smartloc blocks, read
             back to an equal net. ``pipe``: PIPE's dialect, a lossy view for PIPE's editor
             (see :mod:`smartloc.net.pnml.pipe_writer` and :func:`~.pipe_losses`).
+        positions: ``node id -> (x, y)`` pixels for the ``<graphics>`` of places and
+            transitions; nodes missing from it (or all, when ``None``) get :func:`~.layout`'s.
 
     Returns:
         The XML text (UTF-8 declared), ending with a newline.
 
     Raises:
-        ValueError: A text holds a character XML cannot represent, or an action option cannot
-            be written as JSON (e.g. a date or NaN).
+        ValueError: An input or output arc ends at a place the net does not have, a text holds
+            a character XML cannot represent, or an action option cannot be written as JSON
+            (e.g. a date or NaN).
     """
+    known = set(net.place_ids)
+    for transition in net.transitions:
+        for kind, end, _weight in transition.arcs():
+            if kind in ("in", "out") and end not in known:
+                raise ValueError(
+                    f"transition {transition.id!r} has an {kind} arc to {end!r}, which is not a"
+                    " place of the net; a PNML arc must end at an existing place"
+                )
+    positions = {**layout(net), **(positions or {})}
     if dialect == "pipe":
-        return dump_pipe(net)
+        return dump_pipe(net, positions=positions)
     taken = {*net.place_ids, *net.transition_ids}
     net_id = _unique_id(net.name or "net", taken)
     page_id = _unique_id("page0", taken)
-    positions = layout(net)
     place_ids = set(net.place_ids)
     orphan_actions: dict[str, dict[str, ActionValue]] = {
         place: acts for place, acts in net.actions.items() if place not in place_ids
