@@ -126,6 +126,7 @@ def run(file: Path, events_text: str | None, scenario: str | None, bound: int, f
     transition with that event fires once, highest priority first), then immediate
     transitions fire until none is enabled. With --scenario, a cycle whose marking or firing
     sequence differs from the scenario's expectation makes the command exit with status 1.
+    Without --events or --scenario only the start-up (cycle 0) is run.
 
     \b
     Examples:

@@ -114,6 +114,37 @@ def test_scenario_with_unknown_names_is_located(tmp_path: Path) -> None:
     assert f"{scenario}:4:" in err and "P44" in err
 
 
+def test_livelock_is_reported_with_its_cycle(tmp_path: Path) -> None:
+    net = tmp_path / "loop.yaml"
+    net.write_text(
+        "format: 1\n"
+        "places: [{id: A, tokens: 1}, {id: B}]\n"
+        "transitions:\n"
+        "  - {id: go, event: Go, in: [A], out: [B]}\n"
+        "  - {id: there, in: [B], out: [A]}\n"
+        "  - {id: back, event: Back, in: [A], out: [B]}\n",
+        encoding="utf-8",
+    )
+    code, out, _ = _run("run", str(net), "--events", "Go", "--format", "json")
+    assert code == 0  # there fires once, then nothing is enabled: no livelock
+    assert json.loads(out)["cycles"][1]["fired"] == ["go", "there"]
+    loop = tmp_path / "livelock.yaml"
+    loop.write_text(
+        "format: 1\n"
+        "places: [{id: S, tokens: 1}, {id: A}, {id: B}]\n"
+        "transitions:\n"
+        "  - {id: go, event: Go, in: [S], out: [A]}\n"
+        "  - {id: ab, in: [A], out: [B]}\n"
+        "  - {id: ba, in: [B], out: [A]}\n",
+        encoding="utf-8",
+    )
+    result = CliRunner().invoke(main, ["net", "run", str(loop), "--events", "Go", "--bound", "30"])
+    assert result.exit_code == 2
+    assert "livelock" in result.stderr and "after 30 firings" in result.stderr
+    assert "ab -> ba" in result.stderr or "ba -> ab" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
 def test_events_and_scenario_together_are_refused() -> None:
     code, _, err = _run("run", str(SHIPPED), "--events", "LocSucc", "--scenario", "crowd")
     assert code == 2 and "not both" in err
