@@ -30,6 +30,7 @@ from smartloc.maps.grid import OccupancyGrid
 from smartloc.maps.likelihood import LikelihoodField, likelihood_field
 from smartloc.maps.raycast import RayCastOptions, make_raycaster
 from smartloc.se2 import Pose2D, compose, wrap_angle
+from smartloc.similarity import ASF_FLOOR, agreement_ratio, angle_similarity, risf
 from smartloc.sources import Frame
 from smartloc_hough_gate.hough import HoughOptions, detect_lines
 from smartloc_mcl.motion import sample_odometry_motion
@@ -39,7 +40,6 @@ from smartloc_mcl.resample import (
     kld_sample_count,
     low_variance_resample,
 )
-from smartloc_mcl.sensor import ASF_FLOOR, agreement_ratio, angle_similarity, risf
 
 __all__ = ["MonteCarloLocalizer", "beam_subset"]
 

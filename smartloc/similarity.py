@@ -1,4 +1,6 @@
-"""Sensor models of the particle filter: RISF, ASF (seed 001) and the likelihood field.
+"""Similarity of a scan to the map: RISF, ASF (seed 001), reliability and corruption ratios.
+
+Shared by the Monte Carlo localizer and the scan registration of map building.
 
 RISF [G, ALGORITHMS II.2]: ``RISF(x) = (1/n') Σ exp(-(z_i - ẑ_i(x))² / (2 σ_i²))`` with
 ``σ_i = σ_0 + 0.05 ẑ_i``, over the beams that are not at maximum range in both the scan and the
@@ -11,18 +13,31 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
 
-from smartloc_hough_gate.hough import HoughLine
-
-__all__ = ["agreement_ratio", "angle_similarity", "risf"]
+__all__ = ["ASF_FLOOR", "LineFeature", "agreement_ratio", "angle_similarity", "risf"]
 
 FloatArray = npt.NDArray[np.float64]
 
 #: ASF of a pose whose simulated scan shows none of the scan's lines [G].
 ASF_FLOOR = 1e-3
+
+
+class LineFeature(Protocol):
+    """A Hough line feature: normal direction ``theta`` (radians) and its ``votes``."""
+
+    @property
+    def theta(self) -> float:
+        """Normal direction of the line, radians."""
+        ...
+
+    @property
+    def votes(self) -> int:
+        """Points on the line."""
+        ...
 
 
 def _compared(
@@ -96,12 +111,14 @@ def agreement_ratio(
     return float(agree.mean())
 
 
-def _line_direction(line: HoughLine) -> float:
+def _line_direction(line: LineFeature) -> float:
     return line.theta % math.pi
 
 
 def angle_similarity(
-    scan_lines: Sequence[HoughLine], simulated_lines: Sequence[HoughLine], sigma_rad: float
+    scan_lines: Sequence[LineFeature],
+    simulated_lines: Sequence[LineFeature],
+    sigma_rad: float,
 ) -> float:
     """ASF between the scan's Hough lines and those of a scan simulated at a pose.
 
