@@ -112,6 +112,56 @@ def test_cycles_replay_in_snakes(net: Net, events: list[str]) -> None:
     assert snakes_marking(pn, cnet.places) == step.marking
 
 
+@st.composite
+def bounded_nets(draw: st.DrawFn) -> Net:
+    """Small nets whose places all have a capacity (at most 3**5 markings)."""
+    n_p = draw(st.integers(1, 5))
+    ids = [f"p{i}" for i in range(n_p)]
+    places = []
+    for pid in ids:
+        cap = draw(st.integers(1, 2))
+        places.append({"id": pid, "tokens": draw(st.integers(0, cap)), "capacity": cap})
+    arcs = st.dictionaries(st.sampled_from(ids), st.integers(1, 2), max_size=2)
+    transitions = [
+        {
+            "id": f"t{j}",
+            "in": draw(arcs),
+            "out": draw(arcs),
+            "read": draw(arcs),
+            "inhibit": draw(arcs),
+        }
+        for j in range(draw(st.integers(1, 6)))
+    ]
+    return Net.model_validate({"format": 1, "places": places, "transitions": transitions})
+
+
+def engine_reachable(cnet: CompiledNet) -> set[tuple[int, ...]]:
+    m0 = initial_marking(cnet)
+    seen = {m0}
+    todo = [m0]
+    while todo:
+        m = todo.pop()
+        for t in enabled(cnet, m):
+            nxt = fire(cnet, m, t)
+            if nxt not in seen:
+                seen.add(nxt)
+                todo.append(nxt)
+    return set(seen)
+
+
+@settings(max_examples=25, deadline=None)
+@given(bounded_nets())
+def test_reachable_markings_equal_snakes_state_graph(net: Net) -> None:
+    cnet = compile_net(net)
+    graph = snakes_nets().StateGraph(to_snakes(net))
+    graph.build()
+    states = set()
+    for state in graph:
+        graph.goto(state)
+        states.add(snakes_marking(graph.net, cnet.places))
+    assert states == engine_reachable(cnet)
+
+
 # ---------------------------------------------------------------------------------------------
 # the shipped net
 
@@ -126,17 +176,7 @@ def test_shipped_net_state_space_matches_snakes(shipped: Net) -> None:
     graph = sn.StateGraph(to_snakes(shipped))
     graph.build()
     cnet = compile_net(shipped)
-    # our own BFS over enabled/fire
-    m0 = initial_marking(cnet)
-    seen = {m0}
-    todo = [m0]
-    while todo:
-        m = todo.pop()
-        for t in enabled(cnet, m):
-            nxt = fire(cnet, m, t)
-            if nxt not in seen:
-                seen.add(nxt)
-                todo.append(nxt)
+    seen = engine_reachable(cnet)
     assert len(graph) == len(seen) == 64
     snakes_states = set()
     for state in graph:
