@@ -257,43 +257,56 @@ class _Explorer:
         Raises:
             _LivelockFoundError: Some tie choice leads to a closure that never ends.
         """
-        if m in self._closure_memo:
-            return self._closure_memo[m]
-        # Depth-first over tie choices; a marking repeating on the current path is a livelock.
-        on_path: dict[Marking, int] = {}
+        memo = self._closure_memo
+        if m in memo:
+            return memo[m]
+        first = self.top_choices(m)
+        if not first:
+            memo[m] = {m: ()}
+            return memo[m]
+        # Iterative depth-first search over tie choices (closures may be long: no recursion).
+        # A frame is [marking, its tie choices, next choice index, stable results so far];
+        # trail holds the transitions fired along the current path, on_path where each
+        # marking of the path starts in it. A marking repeating on the path is a livelock.
+        names = self.names
+        stack: list[tuple[Marking, list[int], list[int], dict[Marking, tuple[str, ...]]]] = [
+            (m, first, [0], {})
+        ]
+        on_path: dict[Marking, int] = {m: 0}
         trail: list[str] = []
-        done: dict[Marking, dict[Marking, tuple[str, ...]]] = {}
-
-        def visit(cur: Marking) -> dict[Marking, tuple[str, ...]]:
-            if cur in done:
-                return done[cur]
-            if cur in self._closure_memo:
-                return self._closure_memo[cur]
-            choices = self.top_choices(cur)
-            if not choices:
-                return {cur: ()}
-            if cur in on_path:
-                start = on_path[cur]
-                raise _LivelockFoundError(tuple(trail[:start]), tuple(trail[start:]))
+        while stack:
+            cur, choices, nxt_i, out = stack[-1]
+            if nxt_i[0] == len(choices):
+                stack.pop()
+                del on_path[cur]
+                memo[cur] = out
+                if stack:
+                    t_name = trail.pop()
+                    parent = stack[-1][3]
+                    for stable, seq in out.items():
+                        parent.setdefault(stable, (t_name, *seq))
+                continue
+            t = choices[nxt_i[0]]
+            nxt_i[0] += 1
+            child = fire(self.cnet, cur, t)
+            known = memo.get(child)
+            if known is None:
+                child_choices = self.top_choices(child)
+                if not child_choices:
+                    known = memo[child] = {child: ()}
+            if known is not None:
+                for stable, seq in known.items():
+                    out.setdefault(stable, (names[t], *seq))
+                continue
+            if child in on_path:
+                begin = on_path[child]
+                raise _LivelockFoundError(tuple(trail[:begin]), (*trail[begin:], names[t]))
+            trail.append(names[t])
             if len(trail) >= self.bound:
                 raise _LivelockFoundError(tuple(trail[: -min(len(trail), 20)]), _period(trail))
-            on_path[cur] = len(trail)
-            out: dict[Marking, tuple[str, ...]] = {}
-            for t in choices:
-                nxt = fire(self.cnet, cur, t)
-                trail.append(self.names[t])
-                try:
-                    for stable, seq in visit(nxt).items():
-                        out.setdefault(stable, (self.names[t], *seq))
-                finally:
-                    trail.pop()
-            del on_path[cur]
-            done[cur] = out
-            return out
-
-        result = visit(m)
-        self._closure_memo[m] = result
-        return result
+            on_path[child] = len(trail)
+            stack.append((child, child_choices, [0], {}))
+        return memo[m]
 
     def dispatch(self, m: Marking, event: str) -> dict[Marking, tuple[str, ...]]:
         """Every marking one dispatch of ``event`` can give, over the orders of its ties."""

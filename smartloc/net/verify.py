@@ -591,6 +591,14 @@ def _yaml_locator(path: Path) -> Callable[[int, Property], FormulaLocation]:
     return locate
 
 
+def _looks_like_a_name(text: str) -> bool:
+    """A bare identifier that is not a keyword or shortcut (so not a formula on its own)."""
+    from smartloc.net.ctl.grammar import KEYWORDS
+
+    word = text.strip()
+    return word.isidentifier() and word not in KEYWORDS
+
+
 def verify_file(
     path: str | Path,
     *,
@@ -628,6 +636,22 @@ def verify_file(
     for entry in select:
         if entry in by_name:
             chosen.append(by_name[entry])
+        elif _looks_like_a_name(entry) and entry not in net.place_ids:
+            close = difflib.get_close_matches(entry, list(by_name), n=3, cutoff=0.6)
+            listing = ", ".join(by_name) or "none"
+            raise FormulaError(
+                [
+                    Diagnostic(
+                        message=f"--property {entry!r}: the net has no property or place of"
+                        f" that name (its properties: {listing})",
+                        file=str(p),
+                        hint=f"did you mean {' or '.join(repr(c) for c in close)}?"
+                        if close
+                        else "give a property name from the net file or a formula",
+                        element=entry,
+                    )
+                ]
+            )
         else:
             adhoc[len(chosen)] = Property(name=entry, formula=entry, graph=adhoc_graph)
             chosen.append(adhoc[len(chosen)])

@@ -215,3 +215,17 @@ def test_state_space_labels_and_enabled(cnet: CompiledNet) -> None:
     en = space.enabled("t1")
     for s, m in enumerate(g.states):
         assert bool(en[s]) == (m[cnet.place_index["P2"]] == 1)
+
+
+def test_long_closure_needs_no_recursion() -> None:
+    cnet = mk(
+        [{"id": "A"}, {"id": "B"}, {"id": "S", "tokens": 1}],
+        [
+            {"id": "fill", "event": "Go", "in": ["S"], "out": {"A": 900}},
+            {"id": "move", "in": ["A"], "out": ["B"]},
+        ],
+    )
+    g = build_behaviour_graph(cnet)
+    assert not g.livelocks
+    assert g.marking_dict(1) == {"B": 900}
+    assert g.edge_fired[0] == ("fill",) + ("move",) * 900

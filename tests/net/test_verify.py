@@ -319,3 +319,13 @@ def test_shortcuts_match_the_mcc_verdicts(model: str) -> None:
             m = fire(cnet, m, t)
             assert marking_to_dict(cnet, m) == step.marking
         assert enabled(cnet, m) == ()
+
+
+def test_misspelt_property_name_gets_a_did_you_mean() -> None:
+    with pytest.raises(FormulaError) as info:
+        verify_file(REPO / "nets" / "smart_localization.yaml", select=["safty"])
+    (d,) = info.value.diagnostics
+    assert "no property or place" in d.message and d.hint == "did you mean 'safe'?"
+    # a place name alone is a formula ("P9 is marked"), checked on the behaviour graph
+    report = verify_file(REPO / "nets" / "smart_localization.yaml", select=["P10"])
+    assert report.properties[0].holds

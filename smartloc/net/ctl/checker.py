@@ -184,7 +184,11 @@ class Checker:
         src = np.asarray(space.edge_src, dtype=np.int64)
         dst = np.asarray(space.edge_dst, dtype=np.int64)
         self._src, self._dst = src, dst
-        self._fwd = np.argsort(src, kind="stable")
+        # Edge order by source (the reachability graph already stores edges that way).
+        if src.size < 2 or bool(np.all(src[1:] >= src[:-1])):
+            self._fwd = np.arange(src.size, dtype=np.int64)
+        else:
+            self._fwd = np.argsort(src, kind="stable")
         self._fwd_ptr = np.zeros(n + 1, dtype=np.int64)
         np.cumsum(np.bincount(src, minlength=n), out=self._fwd_ptr[1:])
         self._rev = np.argsort(dst, kind="stable")
