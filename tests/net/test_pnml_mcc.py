@@ -10,6 +10,7 @@ import re
 from pathlib import Path
 
 import pytest
+from defusedxml import ElementTree as DefusedET
 
 from smartloc.net.pnml import dump_pnml, parse_pnml, read_pnml
 from tests.conftest import SHARED_DATA, shared_file
@@ -58,6 +59,34 @@ def test_model_structure_matches_the_file(name: str) -> None:
     # Plain P/T models: no smartloc extension appears out of nowhere.
     assert all(t.event is None and not t.read and not t.inhibit for t in net.transitions)
     assert all(p.capacity is None for p in net.places)
+
+
+def _reference_structure(raw: bytes) -> tuple[dict[str, int], set[str], dict[tuple[str, str], int]]:
+    """Markings, transitions and arc weights read by a second, independent parser."""
+    root = DefusedET.fromstring(raw)
+    ns = "{http://www.pnml.org/version-2009/grammar/pnml}"
+    marking = {}
+    for place in root.iter(f"{ns}place"):
+        text = place.findtext(f"{ns}initialMarking/{ns}text")
+        marking[place.get("id")] = int(text) if text is not None else 0
+    transitions = {t.get("id") for t in root.iter(f"{ns}transition")}
+    arcs = {}
+    for arc in root.iter(f"{ns}arc"):
+        weight = arc.findtext(f"{ns}inscription/{ns}text")
+        arcs[(arc.get("source"), arc.get("target"))] = int(weight) if weight is not None else 1
+    return marking, transitions, arcs
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_model_matches_an_independent_parse(name: str) -> None:
+    path = _model(name)
+    marking, transitions, arcs = _reference_structure(path.read_bytes())
+    net = read_pnml(path).net
+    assert {p.id: p.tokens for p in net.places} == marking
+    assert set(net.transition_ids) == transitions
+    got = {(p, t.id): w for t in net.transitions for p, w in t.inputs.items()}
+    got |= {(t.id, p): w for t in net.transitions for p, w in t.outputs.items()}
+    assert got == arcs
 
 
 @pytest.mark.parametrize("name", MODELS)

@@ -10,6 +10,8 @@ from pathlib import Path
 from xml.sax.saxutils import escape, unescape
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smartloc.errors import NetFileError
 from smartloc.net.pnml import load_pnml, parse_pnml
@@ -175,3 +177,65 @@ def test_deeply_nested_pages_do_not_exhaust_the_stack() -> None:
     ).encode()
     net = parse_pnml(data, "deep.pnml").net
     assert net.initial_tokens() == {"p": 1}
+
+
+_SEED = (
+    b'<?xml version="1.0"?>\n<pnml xmlns="http://www.pnml.org/version-2009/grammar/pnml">'
+    b'<net id="n" type="http://www.pnml.org/version-2009/grammar/ptnet"><page id="g">'
+    b'<place id="p"><name><text>P</text></name><initialMarking><text>1</text></initialMarking>'
+    b'<toolspecific tool="smartloc" version="1"><capacity>2</capacity>'
+    b'<action name="say">"hi"</action></toolspecific></place>'
+    b'<referencePlace id="r" ref="p"/><place id="q"/>'
+    b'<transition id="t"><toolspecific tool="smartloc" version="1"><event>E</event>'
+    b'<priority>1</priority><read place="q" weight="1"/></toolspecific></transition>'
+    b'<arc id="a" source="r" target="t"><inscription><text>1</text></inscription></arc>'
+    b'<arc id="b" source="t" target="q"/></page></net></pnml>'
+)
+_TOKENS = [
+    b"<",
+    b">",
+    b"/>",
+    b'"',
+    b"&",
+    b"&amp;",
+    b"<!DOCTYPE x>",
+    b'<object type="pickle">x</object>',
+    b"<page>",
+    b"</page>",
+    b"<place/>",
+    b'<arc source="t" target="t"/>',
+    b"-1",
+    b"0",
+    b"x",
+    b"<text>",
+    b"</text>",
+    b"\xff",
+    b"\x00",
+    b'ref="r"',
+    b'version="2"',
+    b"<evnt/>",
+]
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.integers(0, len(_SEED)), st.integers(0, 8), st.sampled_from([b"", *_TOKENS])),
+        min_size=1,
+        max_size=4,
+    )
+)
+def test_mutated_pnml_is_read_or_refused_never_crashes(
+    edits: list[tuple[int, int, bytes]],
+) -> None:
+    data = _SEED
+    for at, cut, insert in edits:
+        at = min(at, len(data))
+        data = data[:at] + insert + data[at + cut :]
+    try:
+        doc = parse_pnml(data, "fuzz.pnml")
+    except NetFileError as exc:
+        assert exc.diagnostics
+        assert all(d.file == "fuzz.pnml" and d.message for d in exc.diagnostics)
+    else:
+        assert doc.net.places
