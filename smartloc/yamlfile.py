@@ -46,6 +46,7 @@ __all__ = [
     "describe_value",
     "load_model",
     "load_yaml",
+    "sort_diagnostics",
     "validate_located",
     "validation_diagnostics",
 ]
@@ -89,12 +90,16 @@ class LocatedYaml:
         filename: The file name as the user gave it, or ``None`` for in-memory text.
         values: Key path -> where the value at that path starts (``()`` is the whole document).
         keys: Key path -> where the mapping key ending that path starts (mappings only).
+        duplicates: The repeated mapping keys, located (only when loaded with
+            ``defer_duplicates=True``; otherwise they are raised at once). :func:`validate_located`
+            reports them with the validation errors.
     """
 
     data: Any
     filename: str | None
     values: Mapping[KeyPath, Mark] = field(default_factory=dict)
     keys: Mapping[KeyPath, Mark] = field(default_factory=dict)
+    duplicates: tuple[Diagnostic, ...] = ()
 
     def locate(self, path: Sequence[str | int], *, at_key: bool = False) -> tuple[int, int]:
         """Line and column (1-based) for a key path.
@@ -283,6 +288,7 @@ def load_yaml(
     filename: str | None = None,
     error_cls: type[InputFileError] = ConfigError,
     top_level_hint: str = "write `key: value` lines at the top level",
+    defer_duplicates: bool = False,
 ) -> LocatedYaml:
     """Load one YAML document safely, with the location of every key and value.
 
@@ -291,6 +297,9 @@ def load_yaml(
         filename: The name to show in messages (defaults to the path; ``None`` for text).
         error_cls: The :class:`~smartloc.errors.InputFileError` subclass to raise.
         top_level_hint: The hint shown when the file is empty or not a mapping.
+        defer_duplicates: Do not raise for repeated keys; record them in
+            :attr:`LocatedYaml.duplicates` (the data keeps the last value, as YAML does) so
+            they are reported together with the validation errors.
 
     Returns:
         The document with its marks. The top level is always a mapping.
@@ -316,7 +325,7 @@ def load_yaml(
             raise error_cls([_syntax_diagnostic(exc, name)]) from None
     finally:
         loader.dispose()
-    if walker.problems:
+    if walker.problems and not defer_duplicates:
         raise error_cls(walker.problems)
     if data is None:
         raise error_cls.single(
@@ -331,7 +340,13 @@ def load_yaml(
             column=mark.column,
             hint=top_level_hint,
         )
-    return LocatedYaml(data=data, filename=name, values=walker.values, keys=walker.keys)
+    return LocatedYaml(
+        data=data,
+        filename=name,
+        values=walker.values,
+        keys=walker.keys,
+        duplicates=tuple(walker.problems),
+    )
 
 
 # --------------------------------------------------------------------------- pydantic errors
@@ -577,16 +592,34 @@ def validate_located(
     checks: SemanticCheck[M] | None = None,
     context: dict[str, Any] | None = None,
 ) -> M:
-    """Validate an already loaded document (see :func:`load_model`)."""
+    """Validate an already loaded document (see :func:`load_model`).
+
+    The document's deferred duplicate keys are reported with the other problems, all sorted
+    by position.
+    """
     try:
         instance = model_cls.model_validate(doc.data, context=context)
     except ValidationError as exc:
-        raise error_cls(validation_diagnostics(exc, doc, model_cls)) from None
+        found = [*doc.duplicates, *validation_diagnostics(exc, doc, model_cls)]
+        raise error_cls(sort_diagnostics(found)) from None
+    found = list(doc.duplicates)
     if checks is not None:
-        found = [doc.located(d, at_key=True) for d in checks(instance)]
-        if found:
-            raise error_cls(found)
+        found += [doc.located(d, at_key=True) for d in checks(instance)]
+    if found:
+        raise error_cls(sort_diagnostics(found))
     return instance
+
+
+def sort_diagnostics(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
+    """Diagnostics in file order (line, column), exact repeats removed, order kept on ties."""
+    seen: set[tuple[Any, ...]] = set()
+    unique: list[Diagnostic] = []
+    for d in diagnostics:
+        key = (d.file, d.line, d.column, d.path, d.message)
+        if key not in seen:
+            seen.add(key)
+            unique.append(d)
+    return sorted(unique, key=lambda d: (d.line or 0, d.column or 0))
 
 
 def load_model(
@@ -627,5 +660,5 @@ def load_model(
         >>> load_model(Robot, "wheels: 4\\n").wheels
         4
     """
-    doc = load_yaml(path_or_text, filename=filename, error_cls=error_cls)
+    doc = load_yaml(path_or_text, filename=filename, error_cls=error_cls, defer_duplicates=True)
     return validate_located(model_cls, doc, error_cls=error_cls, checks=checks, context=context)

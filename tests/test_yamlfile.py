@@ -164,3 +164,19 @@ def test_describe_value() -> None:
     assert describe_value(True) == "true"
     assert describe_value("x" * 50).endswith("...'")
     assert describe_value({}) == "a mapping"
+
+
+def test_load_model_reports_duplicates_with_validation_errors() -> None:
+    with pytest.raises(ConfigError) as info:
+        load_model(Robot, "name: a\nspeed: fast\nname: b\n", filename="d.yaml")
+    assert [(d.line, d.column, d.dotted_path) for d in info.value.diagnostics] == [
+        (2, 8, "speed"),
+        (3, 1, "name"),
+    ]
+    assert "duplicate key 'name'" in info.value.diagnostics[1].message
+
+
+def test_deferred_duplicates_keep_the_last_value() -> None:
+    doc = load_yaml("a: 1\na: 2\n", defer_duplicates=True)
+    assert doc.data == {"a": 2}
+    assert [d.line for d in doc.duplicates] == [2]

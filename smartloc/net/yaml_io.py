@@ -14,7 +14,7 @@ pointing at the JSON Schema, so editors autocomplete and check the file.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +24,7 @@ from pydantic import TypeAdapter, ValidationError
 from smartloc.errors import Diagnostic, NetFileError
 from smartloc.net.model import ARC_KINDS, ActionValue, Net, Place, Property, Transition
 from smartloc.net.validate import check_net
-from smartloc.yamlfile import LocatedYaml, load_yaml, validation_diagnostics
+from smartloc.yamlfile import LocatedYaml, load_yaml, sort_diagnostics, validation_diagnostics
 
 __all__ = ["SCHEMA_URL", "dump_net_yaml", "flow_text", "load_net_yaml", "parse_net_yaml"]
 
@@ -136,30 +136,20 @@ def _partial_checks(data: Mapping[str, Any], *, closure_checks: bool) -> list[Di
     return out
 
 
-def _sorted_unique(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
-    seen: set[tuple[Any, ...]] = set()
-    unique: list[Diagnostic] = []
-    for d in diagnostics:
-        key = (d.line, d.column, d.message)
-        if key not in seen:
-            seen.add(key)
-            unique.append(d)
-    return sorted(unique, key=lambda d: (d.line or 0, d.column or 0))
-
-
 def _net_from_document(doc: LocatedYaml, *, closure_checks: bool) -> Net:
     try:
         net = Net.model_validate(doc.data)
     except ValidationError as exc:
-        found = validation_diagnostics(exc, doc, Net)
+        found = [*doc.duplicates, *validation_diagnostics(exc, doc, Net)]
         found += [
             doc.located(d, at_key=True)
             for d in _partial_checks(doc.data, closure_checks=closure_checks)
         ]
-        raise NetFileError(_sorted_unique(found)) from None
-    problems = [doc.located(d, at_key=True) for d in check_net(net, closure_checks=closure_checks)]
+        raise NetFileError(sort_diagnostics(found)) from None
+    problems = [*doc.duplicates]
+    problems += [doc.located(d, at_key=True) for d in check_net(net, closure_checks=closure_checks)]
     if problems:
-        raise NetFileError(_sorted_unique(problems))
+        raise NetFileError(sort_diagnostics(problems))
     return net
 
 
@@ -177,7 +167,13 @@ def parse_net_yaml(text: str, filename: str | None = None, *, closure_checks: bo
     Raises:
         NetFileError: Holding every problem found, each located, sorted by position.
     """
-    doc = load_yaml(text, filename=filename, error_cls=NetFileError, top_level_hint=_TOP_LEVEL_HINT)
+    doc = load_yaml(
+        text,
+        filename=filename,
+        error_cls=NetFileError,
+        top_level_hint=_TOP_LEVEL_HINT,
+        defer_duplicates=True,
+    )
     return _net_from_document(doc, closure_checks=closure_checks)
 
 
@@ -193,7 +189,11 @@ def load_net_yaml(path: str | Path, *, closure_checks: bool = True) -> Net:
     """
     path = Path(path)
     doc = load_yaml(
-        path, filename=str(path), error_cls=NetFileError, top_level_hint=_TOP_LEVEL_HINT
+        path,
+        filename=str(path),
+        error_cls=NetFileError,
+        top_level_hint=_TOP_LEVEL_HINT,
+        defer_duplicates=True,
     )
     net = _net_from_document(doc, closure_checks=closure_checks)
     if not net.name:
