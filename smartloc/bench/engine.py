@@ -28,7 +28,7 @@ from smartloc.net.compiled import CompiledNet, compile_net
 from smartloc.net.engine import Marking, run_cycle, start
 from smartloc.net.snakes_bridge import snakes_marking, to_snakes
 
-__all__ = ["EngineBenchResult", "command", "event_sequence", "run_benchmark"]
+__all__ = ["command", "event_sequence", "run_benchmark"]
 
 #: Target median of one cycle (µs) and the speed-up over SNAKES it should reach.
 TARGET_CYCLE_US = 20.0
@@ -97,17 +97,13 @@ def _snakes_cycle(
     return fired
 
 
-class EngineBenchResult(dict[str, Any]):
-    """The JSON envelope of the benchmark (a plain dict with the envelope keys)."""
-
-
 def _stats(samples_ns: Sequence[int]) -> TimingStats:
     return stats_from_samples([s * 1e-9 for s in samples_ns])
 
 
 def run_benchmark(
     *, repeat: int = 20, snakes_repeat: int = 2, cycles: int = 500, seed: int = 0
-) -> EngineBenchResult:
+) -> dict[str, Any]:
     """Time the engine and SNAKES on the same cycles of the shipped net.
 
     Args:
@@ -209,29 +205,26 @@ def run_benchmark(
         "meets_cycle_target": cold.median_us <= TARGET_CYCLE_US,
         "meets_speedup_target": snakes.median_us / engine.median_us >= TARGET_RATIO,
     }
-    return EngineBenchResult(
-        result_envelope(
-            "engine",
-            results,
-            params={
-                "net": "smart_localization",
-                "repeat": repeat,
-                "snakes_repeat": snakes_repeat,
-                "cycles": cycles,
-                "seed": seed,
-            },
-            notes=[
-                "one sample = one run_cycle call (dispatch of each event + closure), timed"
-                " alone with perf_counter_ns",
-                "busy = cycles that fire at least one transition",
-                "engine = run_cycle as the runtime calls it (memo of cycles seen before);"
-                " engine_cold = run_cycle(memo=False), every cycle computed",
-                "the cycle target (<= 20 us) is judged on engine_cold, the speed-up target"
-                " on engine",
-                "SNAKES executes the same dispatch+closure through Transition.modes()/fire();"
-                " fired transitions and markings are checked equal to the engine's",
-            ],
-        )
+    return result_envelope(
+        "engine",
+        results,
+        params={
+            "net": "smart_localization",
+            "repeat": repeat,
+            "snakes_repeat": snakes_repeat,
+            "cycles": cycles,
+            "seed": seed,
+        },
+        notes=[
+            "one sample = one run_cycle call (dispatch of each event + closure), timed"
+            " alone with perf_counter_ns",
+            "busy = cycles that fire at least one transition",
+            "engine = run_cycle as the runtime calls it (memo of cycles seen before);"
+            " engine_cold = run_cycle(memo=False), every cycle computed",
+            "the cycle target (<= 20 us) is judged on engine_cold, the speed-up target on engine",
+            "SNAKES executes the same dispatch+closure through Transition.modes()/fire();"
+            " fired transitions and markings are checked equal to the engine's",
+        ],
     )
 
 

@@ -16,7 +16,7 @@ from smartloc.net.compiled import compile_net
 from smartloc.net.engine import DEFAULT_CLOSURE_BOUND, check_events, marking_from_dict
 from smartloc.net.model import Net
 
-__all__ = ["parse_event_cycles", "parse_marking", "render", "run"]
+__all__ = ["actions_in_force", "parse_event_cycles", "parse_marking", "render", "run"]
 
 
 def parse_event_cycles(text: str) -> list[list[str]]:
@@ -83,7 +83,15 @@ def _load(path: Path) -> Net:
 
 
 def actions_in_force(net: Net, marking: Mapping[str, int]) -> dict[str, Any]:
-    """The actions of the marked places, merged in place order."""
+    """The actions of the marked places, merged in place order (a later place wins a clash).
+
+    Args:
+        net: The net.
+        marking: Tokens by place.
+
+    Returns:
+        Action name -> options.
+    """
     out: dict[str, Any] = {}
     for p in net.place_ids:
         if marking.get(p):

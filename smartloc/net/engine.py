@@ -76,7 +76,7 @@ __all__ = [
 DEFAULT_CLOSURE_BOUND: int = 1000
 
 #: Most cycles :func:`run_cycle` memoises per compiled net (then it stops adding).
-MEMO_LIMIT: int = 100_000
+MEMO_LIMIT: int = 10_000
 
 
 class Marking(tuple[int, ...]):
