@@ -15,6 +15,7 @@ BENCHMARKS: dict[str, str] = {
     "reach": "smartloc.bench.reach:command",
     "engine": "smartloc.bench.engine:command",
     "sim": "smartloc.bench.sim:command",
+    "verify": "smartloc.bench.verify:command",
 }
 
 

@@ -64,7 +64,7 @@ def _print_report(report: NetReport, show_traces: bool) -> None:
     table.add_column("result")
     for r in report.properties:
         table.add_row(
-            r.name,
+            Text(r.name),
             r.graph,
             "holds" if r.holds else "fails",
             "holds" if r.expected else "fails",
