@@ -103,8 +103,9 @@ class GraphAnalysis:
         graph: The graph analysed.
         complete: Whether the graph is the whole reachability graph.
         deadlocks: Deadlock states (shortest paths via ``graph.path_to``).
-        liveness: Per transition, ``"L0"`` (dead), ``"L1"`` or ``"L4"``; ``None`` for a
-            level the partial graph cannot decide.
+        liveness: Per transition, ``"L0"`` (dead), ``"L1"`` (enabled somewhere, not L4) or
+            ``"L4"``. On a partial graph ``"L1"`` means "at least L1" (it fired) and ``None``
+            "unknown".
         home_states: States reachable from every state (``None`` when unknown).
         n_components: Number of strongly connected components (``None`` when unknown).
     """
@@ -135,13 +136,11 @@ class GraphAnalysis:
     @property
     def live(self) -> bool | None:
         """True when every transition is L4-live (MCC ``LIVE``)."""
-        if any(lv in ("L0", "L1") for lv in self.liveness):
-            return False
         if len(self.deadlocks) and self.graph.transitions:
-            return False
+            return False  # a deadlock is proof, even on a partial graph
         if not self.complete:
             return None
-        return True
+        return all(lv == "L4" for lv in self.liveness)
 
     @property
     def reversible(self) -> bool | None:
