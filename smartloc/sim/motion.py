@@ -65,8 +65,8 @@ class MotionOptions(BaseModel):
     )
     planner: str = Field("dijkstra", pattern="^(dijkstra|astar)$", description="Path search.")
     plan_resolution_m: float = Field(0.1, gt=0, description="Planning grid cell, metres.")
-    inflation_margin_m: float = Field(0.1, ge=0, description="Extra clearance beyond the radius.")
-    lookahead_m: float = Field(0.8, gt=0, description="Pure-pursuit look-ahead distance, m.")
+    inflation_margin_m: float = Field(0.2, ge=0, description="Extra clearance beyond the radius.")
+    lookahead_m: float = Field(0.6, gt=0, description="Pure-pursuit look-ahead distance, m.")
     goal_tolerance_m: float = Field(0.3, gt=0, description="A goal counts as reached within, m.")
 
 
@@ -146,6 +146,7 @@ class GridPlanner:
     resolution: float
     origin: tuple[float, float]
     _graph: csr_matrix = field(repr=False)
+    _sight: BoolArray = field(repr=False)
 
     @classmethod
     def from_grid(
@@ -153,8 +154,9 @@ class GridPlanner:
         grid: OccupancyGrid,
         robot_radius: float,
         *,
-        margin: float = 0.1,
+        margin: float = 0.2,
         resolution: float = 0.1,
+        sight_margin: float = 0.25,
     ) -> GridPlanner:
         """Inflate a map and build the planning graph.
 
@@ -163,6 +165,7 @@ class GridPlanner:
             robot_radius: Robot radius, metres.
             margin: Extra clearance, metres.
             resolution: Planning cell size, metres (rounded to a multiple of the map's).
+            sight_margin: Extra clearance a straight shortcut of the cell path must keep.
 
         Returns:
             The planner.
@@ -184,6 +187,9 @@ class GridPlanner:
             resolution=res,
             origin=(grid.origin.x, grid.origin.y),
             _graph=_grid_graph(blocked, res),
+            # shortcuts of the cell chain keep a wider berth, so path tracking that cuts
+            # corners still clears the obstacles; narrow passages keep the plain chain
+            _sight=dist <= robot_radius + margin + sight_margin,
         )
 
     def cell_of(self, xy: tuple[float, float]) -> tuple[int, int]:
@@ -312,7 +318,7 @@ class GridPlanner:
         n = int(max(abs(b[0] - a[0]), abs(b[1] - a[1])) * 2) + 1
         rr = np.rint(np.linspace(a[0], b[0], n + 1)).astype(int)
         cc = np.rint(np.linspace(a[1], b[1], n + 1)).astype(int)
-        return not bool(self.blocked[rr, cc].any())
+        return not bool(self._sight[rr, cc].any())
 
     def _simplify(self, cells: list[tuple[int, int]]) -> list[tuple[int, int]]:
         out = [cells[0]]
@@ -380,9 +386,14 @@ class PurePursuit:
 
     def _lookahead_point(self, x: float, y: float) -> FloatArray:
         p = self.path
-        # advance the progress index to the closest point from here on
-        d = np.hypot(p[self._index :, 0] - x, p[self._index :, 1] - y)
-        self._index += int(np.argmin(d[: max(2, len(d))]))
+        # progress: the segment (from the current one on) closest to the robot
+        a, b = p[self._index : -1], p[self._index + 1 :]
+        if len(a):
+            d = b - a
+            dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-12)
+            t = np.clip(((x - a[:, 0]) * d[:, 0] + (y - a[:, 1]) * d[:, 1]) / dd, 0.0, 1.0)
+            gap = np.hypot(a[:, 0] + t * d[:, 0] - x, a[:, 1] + t * d[:, 1] - y)
+            self._index += int(np.argmin(gap))
         la = self.options.lookahead_m
         for k in range(self._index, len(p) - 1):
             a, b = p[k], p[k + 1]

@@ -102,7 +102,7 @@ class Person:
     s: float = 0.0
     state: int = PersonState.ROUTE
     trail: list[tuple[float, float]] = field(default_factory=list)
-    slot: tuple[float, float] | None = None
+    slot: tuple[float, float] | None = None  # (bearing from the robot rad, distance m)
     release_time: float = 0.0
 
 
@@ -163,6 +163,7 @@ class Crowd:
         )
         self._next_event = 0
         self._field: FloatArray | None = None
+        self._field_time = 0.0
 
     def _random_point(
         self, region_id: str, radius: float, rng: np.random.Generator
@@ -197,8 +198,17 @@ class Crowd:
             self._next_event += 1
         rx, ry = robot_xy
         keep_off = self.robot_radius + 0.05
+        # people in a crowd follow the robot: refresh where "towards the robot" is
+        if (
+            self._field is not None
+            and self.planner is not None
+            and t >= self._field_time + 2.0
+            and any(p.state == PersonState.TO_CROWD for p in self.people)
+        ):
+            self._field = self.planner.distance_field(robot_xy)
+            self._field_time = t
         for p in self.people:
-            target = self._propose(p, t, dt)
+            target = self._propose(p, t, dt, robot_xy)
             if target is None:
                 continue
             if math.hypot(target[0] - rx, target[1] - ry) < p.radius + keep_off:
@@ -209,26 +219,29 @@ class Crowd:
                 p.trail.append((p.x, p.y))
             p.x, p.y = target
 
-    def _propose(self, p: Person, t: float, dt: float) -> tuple[float, float] | None:
+    def _propose(
+        self, p: Person, t: float, dt: float, robot_xy: tuple[float, float]
+    ) -> tuple[float, float] | None:
         step = p.speed * dt
         if p.state == PersonState.ROUTE:
             if isinstance(p.route, LoopRoute):
                 return self._loops[p.route.id].at(p.s + p.direction * step)
             return self._wander(p, dt)
         if p.state == PersonState.TO_CROWD:
-            assert p.slot is not None
-            dx, dy = p.slot[0] - p.x, p.slot[1] - p.y
-            dist = math.hypot(dx, dy)
-            if dist <= step:
-                p.state = PersonState.AT_CROWD
-                return p.slot
-            if dist < 1.6 or self._field is None:
-                return (p.x + dx * step / dist, p.y + dy * step / dist)
-            return self._descend(p, step)
+            return self._approach(p, step, robot_xy)
         if p.state == PersonState.AT_CROWD:
             if t >= p.release_time:
                 p.state = PersonState.RETURNING
-            return None
+                return None
+            # stay at the same place relative to the robot (it may turn or creep)
+            assert p.slot is not None
+            tx = robot_xy[0] + p.slot[1] * math.cos(p.slot[0])
+            ty = robot_xy[1] + p.slot[1] * math.sin(p.slot[0])
+            if (tx, ty) == (p.x, p.y) or self.world.clearance_at(tx, ty) < p.radius:
+                return None
+            dist = math.hypot(tx - p.x, ty - p.y)
+            f = min(1.0, step / dist)
+            return (p.x + (tx - p.x) * f, p.y + (ty - p.y) * f)
         # returning along the trail, newest point first
         while p.trail:
             gx, gy = p.trail[-1]
@@ -241,6 +254,33 @@ class Crowd:
         p.state = PersonState.ROUTE
         return None
 
+    def _approach(
+        self, p: Person, step: float, robot_xy: tuple[float, float]
+    ) -> tuple[float, float] | None:
+        """Walk to the slot: down the distance field when far, round the robot when near."""
+        assert p.slot is not None
+        angle, radius = p.slot
+        rx, ry = robot_xy
+        dx, dy = p.x - rx, p.y - ry
+        rho = math.hypot(dx, dy)
+        if rho > 1.6 and self._field is not None:
+            return self._descend(p, step, robot_xy)
+        phi = math.atan2(dy, dx)
+        dphi = (angle - phi + math.pi) % (2 * math.pi) - math.pi
+        if abs(rho - radius) > 0.05:
+            # radially to the ring first, so nobody crosses the robot
+            new_rho = rho - math.copysign(min(step, abs(rho - radius)), rho - radius)
+            nx, ny = rx + new_rho * math.cos(phi), ry + new_rho * math.sin(phi)
+        elif abs(dphi) * radius <= step:
+            p.state = PersonState.AT_CROWD
+            nx, ny = rx + radius * math.cos(angle), ry + radius * math.sin(angle)
+        else:
+            new_phi = phi + math.copysign(step / radius, dphi)
+            nx, ny = rx + radius * math.cos(new_phi), ry + radius * math.sin(new_phi)
+        if self.world.clearance_at(nx, ny) < p.radius:
+            return None
+        return (nx, ny)
+
     def _wander(self, p: Person, dt: float) -> tuple[float, float] | None:
         p.heading += float(p.rng.normal(0.0, 0.6 * math.sqrt(dt)))
         step = p.speed * dt
@@ -252,8 +292,10 @@ class Crowd:
             return None
         return (nx, ny)
 
-    def _descend(self, p: Person, step: float) -> tuple[float, float]:
-        assert self._field is not None and self.planner is not None and p.slot is not None
+    def _descend(
+        self, p: Person, step: float, robot_xy: tuple[float, float]
+    ) -> tuple[float, float]:
+        assert self._field is not None and self.planner is not None
         planner = self.planner
         r, c = planner.cell_of((p.x, p.y))
         h, w = self._field.shape
@@ -264,7 +306,7 @@ class Crowd:
                 if 0 <= rr < h and 0 <= cc < w and self._field[rr, cc] < best[0]:
                     best = (float(self._field[rr, cc]), rr, cc)
         if not math.isfinite(best[0]) or (best[1], best[2]) == (r, c):
-            tx, ty = p.slot
+            tx, ty = robot_xy
         else:
             tx, ty = planner.centre_of((best[1], best[2]))
         dx, dy = tx - p.x, ty - p.y
@@ -299,8 +341,9 @@ class Crowd:
         )
         if self.planner is not None:
             self._field = self.planner.distance_field((rx, ry))
+            self._field_time = event.time_s
         for person, slot in zip(chosen, picks, strict=False):
             person.state = PersonState.TO_CROWD
-            person.slot = (float(slots[slot, 0]), float(slots[slot, 1]))
+            person.slot = (float(angles[slot]), event.distance_m)
             person.trail = [(person.x, person.y)]
             person.release_time = event.time_s + event.duration_s

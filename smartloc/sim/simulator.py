@@ -31,7 +31,7 @@ from smartloc.io.carmen import write_carmen
 from smartloc.io.records import LaserScan, OdometryReading, TruePose
 from smartloc.io.tum import write_tum
 from smartloc.maps.grid import OccupancyGrid
-from smartloc.se2 import Pose2D, compose
+from smartloc.se2 import Pose2D, compose, wrap_angle
 from smartloc.sim.motion import GridPlanner, MotionController, MotionOptions, Wander
 from smartloc.sim.people import Crowd
 from smartloc.sim.rasterize import rasterize_world
@@ -146,7 +146,7 @@ class Simulator:
         )
         sx, sy, sdeg = world.model.robot.start
         self.robot = DiffDrive(
-            pose=Pose2D(sx, sy, math.radians(sdeg)),
+            pose=Pose2D(sx, sy, float(wrap_angle(math.radians(sdeg)))),
             radius=radius,
             max_speed=o.robot_max_speed_mps,
             max_turn_rate=math.radians(o.robot_max_turn_rate_dps),
@@ -237,7 +237,7 @@ class Simulator:
             and self._kidnaps[self._next_kidnap].time_s <= self.time + 1e-9
         ):
             ev = self._kidnaps[self._next_kidnap]
-            self.robot.pose = Pose2D(ev.to[0], ev.to[1], math.radians(ev.to[2]))
+            self.robot.pose = Pose2D(ev.to[0], ev.to[1], float(wrap_angle(math.radians(ev.to[2]))))
             self._next_kidnap += 1
             self.kidnaps += 1
 

@@ -1,0 +1,89 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from smartloc.sim.motion import GridPlanner
+from smartloc.sim.people import Crowd, PersonState
+from smartloc.sim.rasterize import rasterize_world
+from smartloc.sim.world import load_world
+
+
+@pytest.fixture(scope="module")
+def hall_and_planner() -> tuple:
+    hall = load_world("exhibition_hall")
+    return hall, GridPlanner.from_grid(rasterize_world(hall), 0.3)
+
+
+def crowd(hall_and_planner: tuple, n: int, seed: int = 0) -> Crowd:
+    hall, planner = hall_and_planner
+    return Crowd(hall, n, np.random.default_rng(seed).bit_generator.seed_seq, planner, 0.3)
+
+
+def test_thirty_visitors_walk_without_entering_walls(hall_and_planner: tuple) -> None:
+    hall, _ = hall_and_planner
+    people = crowd(hall_and_planner, 30)
+    robot = (3.9, 14.5)
+    for k in range(600):
+        people.step(k * 0.05, 0.05, robot)
+        d = people.discs()
+        assert np.all(hall.clearance(d[:, :2]) >= d[:, 2] - 1e-6)
+        gap = np.hypot(d[:, 0] - robot[0], d[:, 1] - robot[1]) - d[:, 2]
+        assert gap.min() >= 0.3  # nobody walks into the robot
+    radii = people.discs()[:, 2]
+    assert radii.min() >= 0.2 and radii.max() <= 0.28
+
+
+def test_people_move_at_their_speed_on_loops(hall_and_planner: tuple) -> None:
+    people = crowd(hall_and_planner, 7)  # one per exhibit loop
+    before = people.discs()[:, :2].copy()
+    people.step(0.0, 0.1, (100.0, 100.0))
+    moved = np.hypot(*(people.discs()[:, :2] - before).T)
+    speeds = np.array([p.speed for p in people.people])
+    # a chord of the loop is never longer than the arc walked
+    assert np.all(moved <= speeds * 0.1 + 1e-9)
+    assert np.all(moved >= 0.9 * speeds * 0.1)
+
+
+def test_adding_people_does_not_change_the_others(hall_and_planner: tuple) -> None:
+    few, many = crowd(hall_and_planner, 4, seed=5), crowd(hall_and_planner, 12, seed=5)
+    for k in range(100):
+        few.step(k * 0.1, 0.1, (100.0, 100.0))
+        many.step(k * 0.1, 0.1, (100.0, 100.0))
+    np.testing.assert_array_equal(few.discs(), many.discs()[:4])
+
+
+def test_crowd_event_gathers_people_round_the_robot_then_they_leave(
+    hall_and_planner: tuple,
+) -> None:
+    # the shipped hall: 8 people converge at t = 60 s for 40 s
+    people = crowd(hall_and_planner, 20, seed=1)
+    robot = (3.9, 14.5)
+    dt = 0.1
+
+    def near() -> int:
+        d = people.discs()
+        return int(np.count_nonzero(np.hypot(d[:, 0] - robot[0], d[:, 1] - robot[1]) < 1.3))
+
+    t = 0.0
+    while t < 59.9:
+        people.step(t, dt, robot)
+        t += dt
+    before = near()
+    while t < 95.0:
+        people.step(t, dt, robot)
+        t += dt
+    during = near()
+    gathered = [p for p in people.people if p.state == PersonState.AT_CROWD]
+    assert len(gathered) == 8
+    for p in gathered:
+        assert math.hypot(p.x - robot[0], p.y - robot[1]) == pytest.approx(0.9, abs=0.06)
+    while t < 160.0:
+        people.step(t, dt, robot)
+        t += dt
+    after = near()
+    assert during >= before + 5
+    assert after <= before + 1
+    assert all(p.state == PersonState.ROUTE for p in people.people)

@@ -1,0 +1,74 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from smartloc.se2 import Pose2D, between
+from smartloc.sim.robot import DiffDrive, Odometry, OdometryNoise, arc_motion
+
+QUIET = OdometryNoise(alpha1=0, alpha2=0, alpha3=0, alpha4=0, scale_error=0,
+                      heading_drift_rad_per_m=0)  # fmt: skip
+
+
+def test_arc_motion_straight_and_full_circle() -> None:
+    p = arc_motion(Pose2D(1.0, 2.0, math.pi / 2), 0.5, 0.0, 2.0)
+    assert p.x == pytest.approx(1.0) and p.y == pytest.approx(3.0)
+    # a full circle of radius v/omega brings the robot back where it started
+    q = Pose2D(0.0, 0.0, 0.0)
+    for _ in range(100):
+        q = arc_motion(q, 1.0, 2 * math.pi / 10.0, 0.1)
+    assert (q.x, q.y) == pytest.approx((0.0, 0.0), abs=1e-9)
+    # a quarter turn of radius 2 ends at (2, 2) facing +y
+    r = arc_motion(Pose2D(0.0, 0.0, 0.0), 2.0 * math.pi / 2 / 4, math.pi / 2 / 4, 4.0)
+    assert (r.x, r.y, r.theta) == pytest.approx((2.0, 2.0, math.pi / 2))
+
+
+def test_noise_free_odometry_is_the_true_motion_chained() -> None:
+    odo = Odometry(QUIET, np.random.default_rng(0))
+    truth = Pose2D(3.0, -1.0, 0.4)
+    start = truth
+    for k in range(50):
+        nxt = arc_motion(truth, 0.4, 0.3 * math.sin(k / 5), 0.1)
+        odo.update(truth, nxt)
+        truth = nxt
+    rel = between(start.as_array(), truth.as_array())
+    np.testing.assert_allclose(odo.pose.as_array(), rel, atol=1e-9)
+
+
+def test_translation_noise_has_the_alpha3_variance() -> None:
+    noise = OdometryNoise(alpha1=0, alpha2=0, alpha3=0.04, alpha4=0, scale_error=0,
+                          heading_drift_rad_per_m=0)  # fmt: skip
+    rng = np.random.default_rng(1)
+    xs = []
+    for _ in range(4000):
+        odo = Odometry(noise, rng)
+        odo.update(Pose2D(0, 0, 0), Pose2D(0.5, 0, 0))
+        xs.append(odo.pose.x)
+    assert np.mean(xs) == pytest.approx(0.5, abs=0.005)
+    assert np.var(xs) == pytest.approx(0.04 * 0.5**2, rel=0.08)
+
+
+def test_scale_error_and_heading_drift_are_systematic() -> None:
+    noise = OdometryNoise(alpha1=0, alpha2=0, alpha3=0, alpha4=0, scale_error=0.02,
+                          heading_drift_rad_per_m=0.01)  # fmt: skip
+    odo = Odometry(noise, np.random.default_rng(2))
+    for k in range(100):
+        odo.update(Pose2D(0.1 * k, 0, 0), Pose2D(0.1 * (k + 1), 0, 0))
+    assert odo.pose.theta == pytest.approx(0.01 * 10.0)
+    # the odometry's straight-line distance is the 1.02 x 10 m it believes it drove, bent a little
+    assert math.hypot(odo.pose.x, odo.pose.y) == pytest.approx(10.2, rel=0.01)
+
+
+def test_backwards_motion_keeps_small_rotations() -> None:
+    odo = Odometry(QUIET, np.random.default_rng(3))
+    odo.update(Pose2D(1.0, 0.0, 0.0), Pose2D(0.8, 0.0, 0.0))
+    assert (odo.pose.x, odo.pose.y, odo.pose.theta) == pytest.approx((-0.2, 0.0, 0.0))
+
+
+def test_diff_drive_clips_commands() -> None:
+    robot = DiffDrive(Pose2D(0, 0, 0), radius=0.3, max_speed=0.5, max_turn_rate=1.0)
+    robot.command(3.0, -5.0)
+    assert (robot.v, robot.omega) == (0.5, -1.0)
+    assert robot.turn_only(1.0).x == 0.0

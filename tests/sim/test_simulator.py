@@ -1,0 +1,150 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from smartloc.se2 import Pose2D
+from smartloc.sim.geometry import cast_rays
+from smartloc.sim.sensors import LaserOptions, SonarOptions
+from smartloc.sim.simulator import SimOptions, Simulator
+from smartloc.sim.world import build_world, load_world
+from smartloc.sources import ClosedLoopSource, MotionCommand, RecordedSource
+
+
+def test_simulator_is_a_closed_loop_source() -> None:
+    sim = Simulator(load_world("corridor"), seed=0, max_frames=5)
+    assert isinstance(sim, ClosedLoopSource)
+    frames = list(sim.frames())
+    assert len(frames) == 5
+    sim.close()
+    assert list(sim.frames()) == []
+
+
+def test_frame_schedule_merges_laser_and_sonar_rates() -> None:
+    sim = Simulator(load_world("corridor"), seed=0)
+    frames = [sim.step() for _ in range(33)]
+    one_second = [f for f in frames if f.time < 1.0 - 1e-9]
+    assert sum(f.scan is not None for f in one_second) == 10
+    assert sum(f.sonar is not None for f in one_second) == 24
+    assert len(one_second) == 32  # 10 + 24, minus the two instants where both are due
+    times = [f.time for f in frames]
+    assert times == sorted(times) and times[0] == 0.0
+    assert all(f.truth is not None for f in frames)
+    scan = next(f.scan for f in frames if f.scan is not None)
+    assert scan.n_beams == 181 and scan.odometry is not None
+
+
+def test_same_seed_same_frames() -> None:
+    def run(seed: int) -> list[np.ndarray]:
+        sim = Simulator(load_world("exhibition_hall"), seed=seed, people=10)
+        out = []
+        for _ in range(150):
+            f = sim.step()
+            out.append(np.array([f.time, *f.odometry, *f.truth]))  # type: ignore[misc]
+            if f.scan is not None:
+                out.append(f.scan.ranges)
+        return out
+
+    a, b, c = run(3), run(3), run(4)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    assert not all(x.shape == y.shape and np.array_equal(x, y) for x, y in zip(a, c, strict=False))
+
+
+def test_people_do_not_change_the_odometry_noise_stream() -> None:
+    hall = load_world("exhibition_hall")
+    a = Simulator(hall, seed=9, people=0)._rng["odometry"].random(8)
+    b = Simulator(hall, seed=9, people=25)._rng["odometry"].random(8)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_people_really_occlude_laser_beams() -> None:
+    """Count beams whose reading is shorter than the static world's because of a person."""
+    hall = load_world("exhibition_hall")
+    opts = SimOptions(laser=LaserOptions(range_noise_m=0.0, dropout=0.0))
+    sim = Simulator(hall, opts, seed=2, people=30)
+    occluded = scans = 0
+    for _ in range(300):
+        f = sim.step()
+        if f.scan is None:
+            continue
+        assert f.truth is not None
+        static, _ = cast_rays(
+            (f.truth.x, f.truth.y), f.scan.angles + f.truth.theta, hall.shapes, 81.83
+        )
+        occluded += int(np.count_nonzero(f.scan.ranges < static - 1e-6))
+        scans += 1
+    assert scans >= 90
+    assert occluded > 0.01 * scans * 181
+    # and without people nothing is occluded
+    empty = Simulator(hall, opts, seed=2, people=0)
+    for _ in range(40):
+        f = empty.step()
+        if f.scan is not None and f.truth is not None:
+            static, _ = cast_rays(
+                (f.truth.x, f.truth.y), f.scan.angles + f.truth.theta, hall.shapes, 81.83
+            )
+            np.testing.assert_allclose(f.scan.ranges, static)
+
+
+def test_random_exploration_moves_without_passing_through_walls() -> None:
+    hall = load_world("exhibition_hall")
+    sim = Simulator(hall, seed=1, people=15)
+    for _ in range(1500):
+        f = sim.step()
+        assert f.truth is not None
+        assert hall.clearance_at(f.truth.x, f.truth.y) >= hall.model.robot.radius_m
+    assert sim.distance > 5.0
+    summary = sim.summary()
+    assert summary.final_odometry_error_m > 0.0  # odometry drifts
+
+
+def test_stop_command_stops_and_planned_reaches_a_goal() -> None:
+    office = load_world("office_floor")
+    sim = Simulator(office, SimOptions(sonar=SonarOptions(enabled=False)), seed=0, people=0)
+    sim.command(MotionCommand("stop"))
+    start = sim.step().truth
+    for _ in range(20):
+        f = sim.step()
+    assert f.truth == start
+    sim.command(MotionCommand("planned", goals=(Pose2D(10.5, 3.0, 0.0),), speed=0.5))
+    assert sim.mode == "planned"
+    for _ in range(800):
+        f = sim.step()
+        assert f.truth is not None
+        if math.hypot(f.truth.x - 10.5, f.truth.y - 3.0) < 0.3:
+            break
+    assert math.hypot(f.truth.x - 10.5, f.truth.y - 3.0) < 0.3
+
+
+def test_kidnapping_moves_the_truth_but_not_the_odometry() -> None:
+    corridor = load_world("corridor")
+    data = corridor.model.model_dump()
+    data["events"] = [{"kind": "kidnap", "time_s": 1.0, "to": [30.0, 1.0, 180.0]}]
+    world = build_world(type(corridor.model).model_validate(data))
+    sim = Simulator(world, SimOptions(initial_mode="stop"), seed=0)
+    frames = [sim.step() for _ in range(40)]
+    before = [f for f in frames if f.time < 1.0 - 1e-9][-1]
+    after = next(f for f in frames if f.time >= 1.0 - 1e-9)
+    assert before.truth is not None and after.truth is not None
+    assert after.truth.x == pytest.approx(30.0) and abs(after.truth.theta) == pytest.approx(math.pi)
+    assert after.odometry == before.odometry
+    assert sim.summary().kidnaps == 1
+
+
+def test_written_frames_replay_as_a_recorded_source(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from smartloc.sim.simulator import write_simulation
+
+    sim = Simulator(load_world("corridor"), seed=5)
+    write_simulation(sim, 30, tmp_path)
+    frames = list(RecordedSource(tmp_path / "frames.jsonl").frames())
+    assert len(frames) == 30
+    assert sum(f.sonar is not None for f in frames) == sim.sonar_readings
+    carmen = list(RecordedSource(tmp_path / "sim.log").frames())
+    assert len(carmen) == sim.scans
+
+
+def test_bad_people_count_is_refused() -> None:
+    with pytest.raises(ValueError, match="room for"):
+        Simulator(load_world("corridor"), people=11)
