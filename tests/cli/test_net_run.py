@@ -206,3 +206,28 @@ def test_render_svg_without_graphviz_says_how_to_install(
     assert code == 2
     assert "apt-get install graphviz" in err
     assert not out.exists()
+
+
+def _doc_block(after: str) -> str:
+    text = (REPO / "docs" / "engine.md").read_text(encoding="utf-8")
+    start = text.index("```\n", text.index(after)) + 4
+    return text[start : text.index("```", start)]
+
+
+def test_docs_show_the_real_crowd_output() -> None:
+    code, out, _ = _run("run", str(SHIPPED), "--scenario", "crowd")
+    assert code == 0
+    block = _doc_block("the stable marking and the actions in force:")
+    lines = out.splitlines()
+    assert block.splitlines() == lines[lines.index(block.splitlines()[0]) :]
+
+
+def test_docs_show_the_real_unknown_event_error() -> None:
+    block = _doc_block("unknown event gets a did-you-mean:")
+    command, message = block.strip().splitlines()
+    assert (
+        command == '$ smartloc net run nets/smart_localization.yaml --events "LocSuc,NotObstacles"'
+    )
+    code, _, err = _run("run", str(SHIPPED), "--events", "LocSuc,NotObstacles")
+    assert code == 2
+    assert err.strip() == message
