@@ -62,17 +62,9 @@ class RaycastBenchOptions(BaseModel):
 
 
 def _load(path: Path, resolution: float) -> OccupancyGrid:
-    if path.suffix.lower() in (".yaml", ".yml"):
-        from smartloc.maps.ros_map import read_ros_map
+    from smartloc.maps.formats import load_map
 
-        return read_ros_map(path)
-    if path.name.endswith((".dat", ".dat.gz")):
-        from smartloc.maps.wean import read_wean_map
-
-        return read_wean_map(path)
-    from smartloc.maps.image_map import read_image_map
-
-    return read_image_map(path, resolution)
+    return load_map(path, resolution=resolution)
 
 
 def _query_sets(

@@ -9,6 +9,7 @@ map_server does), fully transparent pixels are unknown.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Literal
 
@@ -25,6 +26,7 @@ __all__ = [
     "image_to_grid",
     "read_image",
     "read_image_map",
+    "render_grid",
     "write_image",
 ]
 
@@ -141,10 +143,14 @@ def grid_to_image(grid: OccupancyGrid, *, mode: Mode = "trinary") -> npt.NDArray
 
 
 def write_image(path: str | Path, pixels: npt.NDArray[np.uint8]) -> None:
-    """Write grey levels as an 8-bit image; the format follows the suffix (.pgm, .png)."""
+    """Write grey levels ``(H, W)`` or colours ``(H, W, 3)`` as an 8-bit image.
+
+    The format follows the suffix (.pgm, .png).
+    """
     from PIL import Image
 
-    Image.fromarray(np.ascontiguousarray(pixels), mode="L").save(Path(path))
+    a = np.ascontiguousarray(pixels, dtype=np.uint8)
+    Image.fromarray(a, mode="RGB" if a.ndim == 3 else "L").save(Path(path))
 
 
 def read_image_map(
@@ -180,3 +186,34 @@ def read_image_map(
         free_thresh=free_thresh,
         mode=mode,
     )
+
+
+def render_grid(
+    grid: OccupancyGrid,
+    paths: Sequence[tuple[npt.ArrayLike, tuple[int, int, int]]] = (),
+    *,
+    line_width: int = 2,
+) -> npt.NDArray[np.uint8]:
+    """An RGB picture of a grid (map_saver grey levels) with trajectories drawn over it.
+
+    Args:
+        grid: The map.
+        paths: ``(poses (N, 2+) in the world, (r, g, b))`` pairs, drawn as polylines in order;
+            parts outside the grid are clipped.
+        line_width: Pixels.
+
+    Returns:
+        ``(H, W, 3)`` uint8, image row 0 at the top.
+    """
+    from PIL import Image, ImageDraw
+
+    grey = grid_to_image(grid)
+    im = Image.fromarray(np.stack([grey] * 3, axis=-1), mode="RGB")
+    draw = ImageDraw.Draw(im)
+    for poses, colour in paths:
+        p = np.asarray(poses, dtype=np.float64)
+        uv = grid.world_to_grid(p[:, :2])
+        pts = [(float(u), float(grid.height - v)) for u, v in uv]
+        if len(pts) >= 2:
+            draw.line(pts, fill=tuple(colour), width=line_width, joint="curve")
+    return np.asarray(im, dtype=np.uint8)

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Literal
@@ -137,8 +136,7 @@ def _atomic_write(target: Path, write: Callable[[Path], None], overwrite: bool) 
         raise OutputFileError(f"{target} exists; pass overwrite (--force) to replace it")
     if target.is_dir():
         raise OutputFileError(f"{target} is a folder; give a file name")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", dir=target.parent or Path("."))
-    os.close(fd)
+    tmp = target.with_name(f".{target.name}.{os.getpid()}.tmp")
     try:
         write(Path(tmp))
         os.replace(tmp, target)
