@@ -22,6 +22,7 @@ COMMANDS: dict[str, str] = {
     "analyze": "smartloc.cli.analyze_cmd:analyze",
     "log": "smartloc.cli.log_cmds:log",
     "eval": "smartloc.cli.eval_cmds:eval_group",
+    "map": "smartloc.cli.map_cmds:map_group",
     "plugins": "smartloc.cli.plugins_cmd:plugins",
     "run": "smartloc.cli.run_cmd:run",
     "conform": "smartloc.cli.conform_cmd:conform",
