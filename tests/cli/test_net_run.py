@@ -231,3 +231,15 @@ def test_docs_show_the_real_unknown_event_error() -> None:
     code, _, err = _run("run", str(SHIPPED), "--events", "LocSuc,NotObstacles")
     assert code == 2
     assert err.strip() == message
+
+
+def test_the_pnml_copy_of_the_shipped_net_runs_the_same() -> None:
+    pnml = REPO / "nets" / "smart_localization.pnml"
+    if not pnml.is_file():
+        pytest.skip("nets/smart_localization.pnml is not generated yet")
+    outs = []
+    for path in (SHIPPED, pnml):
+        code, out, _ = _run("run", str(path), "--scenario", "people_leave", "--format", "json")
+        assert code == 0
+        outs.append([(c["fired"], c["marking"]) for c in json.loads(out)["cycles"]])
+    assert outs[0] == outs[1]
