@@ -540,7 +540,8 @@ def run_cycle(
         cnet: The compiled net.
         m: A marking, normally the previous cycle's stable marking (a vanishing one is
             closed after the first event's dispatch).
-        events: The cycle's events, in the order the monitors raised them.
+        events: The cycle's events, in the order the monitors raised them; with none,
+            ``m`` is returned unchanged (use :func:`close` to close a marking).
         bound: Closure bound (see :func:`close`).
         memo: Use and fill the memo (``False`` always computes, e.g. to time the engine).
 
