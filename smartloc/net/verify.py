@@ -53,6 +53,7 @@ __all__ = [
     "VerifyOptions",
     "check_formula_names",
     "plain_state_space",
+    "property_diagnostics",
     "verify_file",
     "verify_net",
 ]
@@ -399,6 +400,53 @@ def _bounded_claim(f: Formula) -> int | None:
     return None
 
 
+def _prepare(
+    props: Sequence[Property],
+    cnet: CompiledNet,
+    file: str | None,
+    locate: Callable[[int, Property], FormulaLocation] | None,
+    extra_events: Sequence[str],
+) -> tuple[list[_Prepared], list[Diagnostic]]:
+    prepared: list[_Prepared] = []
+    problems: list[Diagnostic] = []
+    for i, prop in enumerate(props):
+        loc = (
+            locate(i, prop)
+            if locate
+            else FormulaLocation(
+                file=file, path=("properties", i, "formula"), source=f"property {prop.name!r}"
+            )
+        )
+        try:
+            f = parse_formula(prop.formula, loc)
+        except FormulaError as exc:
+            problems.extend(exc.diagnostics)
+            continue
+        problems.extend(check_formula_names(f, prop.formula, cnet, prop.graph, loc, extra_events))
+        prepared.append(_Prepared(prop, f))
+    return prepared, problems
+
+
+def property_diagnostics(net: Net, *, file: str | None = None) -> list[Diagnostic]:
+    """Every problem in a net's ``properties:`` formulas, without checking anything.
+
+    For net checkers (``smartloc net check``): syntax errors and unknown place, transition and
+    event names, each located (line and column when ``file`` is a YAML file, else the key
+    path ``properties[i].formula``).
+
+    Args:
+        net: A valid net.
+        file: The file it was read from.
+
+    Returns:
+        The diagnostics (empty when every formula is fine).
+    """
+    locate = None
+    if file is not None and Path(file).suffix.lower() in (".yaml", ".yml"):
+        locate = _yaml_locator(Path(file))
+    return _prepare(net.properties, compile_net(net), file, locate, ())[1]
+
+
 def verify_net(
     net: Net,
     *,
@@ -432,23 +480,7 @@ def verify_net(
     alphabet = opts.behaviour.cycles or ()
     extra = [e for c in alphabet for e in c]
 
-    prepared: list[_Prepared] = []
-    problems: list[Diagnostic] = []
-    for i, prop in enumerate(props):
-        loc = (
-            locate(i, prop)
-            if locate
-            else FormulaLocation(
-                file=file, path=("properties", i, "formula"), source=f"property {prop.name!r}"
-            )
-        )
-        try:
-            f = parse_formula(prop.formula, loc)
-        except FormulaError as exc:
-            problems.extend(exc.diagnostics)
-            continue
-        problems.extend(check_formula_names(f, prop.formula, cnet, prop.graph, loc, extra))
-        prepared.append(_Prepared(prop, f))
+    prepared, problems = _prepare(props, cnet, file, locate, extra)
     if problems:
         raise FormulaError(problems)
 

@@ -329,3 +329,13 @@ def test_misspelt_property_name_gets_a_did_you_mean() -> None:
     # a place name alone is a formula ("P9 is marked"), checked on the behaviour graph
     report = verify_file(REPO / "nets" / "smart_localization.yaml", select=["P10"])
     assert report.properties[0].holds
+
+
+def test_property_diagnostics_for_net_checkers(tmp_path: Path) -> None:
+    from smartloc.net.verify import property_diagnostics
+
+    assert property_diagnostics(load_net(REPO / "nets" / "smart_localization.yaml")) == []
+    path = write(tmp_path, "  - name: a\n    formula: AG P99\n  - name: b\n    formula: EF (\n")
+    diags = property_diagnostics(load_net(path), file=str(path))
+    assert [d.element for d in diags] == ["P99", None]
+    assert all(d.line is not None for d in diags)
