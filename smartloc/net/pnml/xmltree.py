@@ -1,22 +1,21 @@
 """A safe XML parse into a small element tree that remembers where each element starts.
 
-The parse goes through defusedxml's expat SAX driver with DTDs, entity declarations and external
-references all forbidden, so an entity bomb ("billion laughs") or an ``<!ENTITY x SYSTEM
-"file:///etc/passwd">`` is refused before anything is expanded or fetched. Every element keeps
-its 1-based line and column, so the PNML reader can point at the exact element of an error.
+The parse goes through defusedxml's ``DefusedXMLParser`` (expat) with DTDs, entity declarations
+and external references all forbidden, so an entity bomb ("billion laughs") or an external
+entity (``<!ENTITY x SYSTEM "file:///etc/passwd">``) is refused before anything is expanded or
+fetched. Every element keeps its 1-based line and column, so the PNML reader can point at the
+exact element of an error.
 """
 
 from __future__ import annotations
 
-import io
-import xml.sax
-import xml.sax.handler
-import xml.sax.xmlreader
+import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass, field
+from typing import Any
 
 from defusedxml import DTDForbidden, EntitiesForbidden, ExternalReferenceForbidden
-from defusedxml.expatreader import DefusedExpatParser
+from defusedxml.ElementTree import DefusedXMLParser
 
 from smartloc.errors import NetFileError
 
@@ -65,37 +64,25 @@ class XmlNode:
             stack.extend(reversed(node.children))
 
 
-class _TreeHandler(xml.sax.handler.ContentHandler):
-    """Builds :class:`XmlNode` trees from namespace-aware SAX events."""
+class _PositionTarget:
+    """An ElementTree parser target that builds :class:`XmlNode` trees with positions."""
 
     def __init__(self) -> None:
-        super().__init__()
         self.root: XmlNode | None = None
+        self.expat: Any = None  # the parser's expat object, for the current position
         self._stack: list[XmlNode] = []
         self._text: list[list[str]] = []
-        self._locator: xml.sax.xmlreader.Locator | None = None
-
-    def setDocumentLocator(self, locator: xml.sax.xmlreader.Locator) -> None:  # noqa: N802
-        self._locator = locator
 
     def position(self) -> tuple[int, int]:
         """The parser's current (line, column), both 1-based."""
-        if self._locator is None:  # pragma: no cover - expat always sets a locator
+        if self.expat is None:  # pragma: no cover - set right after the parser is made
             return 1, 1
-        line = self._locator.getLineNumber()
-        column = self._locator.getColumnNumber()
-        return line or 1, (column or 0) + 1
+        return int(self.expat.CurrentLineNumber), int(self.expat.CurrentColumnNumber) + 1
 
-    def startElementNS(  # noqa: N802
-        self,
-        name: tuple[str | None, str],
-        qname: str | None,
-        attrs: xml.sax.xmlreader.AttributesNSImpl,
-    ) -> None:
-        namespace, local = name
-        attrib = {key[1]: value for key, value in attrs.items()}
+    def start(self, tag: str, attrib: dict[str, str]) -> None:
+        namespace, local = _split(tag)
         line, column = self.position()
-        node = XmlNode(local, namespace or "", attrib, line, column)
+        node = XmlNode(local, namespace, {_split(k)[1]: v for k, v in attrib.items()}, line, column)
         if self._stack:
             self._stack[-1].children.append(node)
         else:
@@ -103,17 +90,32 @@ class _TreeHandler(xml.sax.handler.ContentHandler):
         self._stack.append(node)
         self._text.append([])
 
-    def endElementNS(self, name: tuple[str | None, str], qname: str | None) -> None:  # noqa: N802
+    def end(self, tag: str) -> None:
         node = self._stack.pop()
         node.text = "".join(self._text.pop())
 
-    def characters(self, content: str) -> None:
+    def data(self, text: str) -> None:
         if self._text:
-            self._text[-1].append(content)
+            self._text[-1].append(text)
+
+    def close(self) -> XmlNode | None:
+        return self.root
+
+
+def _split(name: str) -> tuple[str, str]:
+    """``{uri}local`` -> (uri, local); ``local`` -> ("", local)."""
+    if name.startswith("{"):
+        uri, _, local = name[1:].partition("}")
+        return uri, local
+    return "", name
 
 
 def parse_xml(data: bytes, filename: str) -> XmlNode:
     """Parse XML bytes safely into an :class:`XmlNode` tree.
+
+    The parser is defusedxml's ``DefusedXMLParser`` (expat underneath) with DTDs, entity
+    declarations and external references forbidden; a custom target records where each
+    element starts.
 
     Args:
         data: The raw file content (any encoding expat knows: UTF-8, UTF-16, ISO-8859-1, ...).
@@ -126,21 +128,20 @@ def parse_xml(data: bytes, filename: str) -> XmlNode:
         NetFileError: The XML is malformed, or it declares a DTD, an entity or an external
             reference (all refused).
     """
-    handler = _TreeHandler()
-    parser = DefusedExpatParser(forbid_dtd=True, forbid_entities=True, forbid_external=True)
-    parser.setFeature(xml.sax.handler.feature_namespaces, True)
-    parser.setFeature(xml.sax.handler.feature_external_ges, False)
-    parser.setContentHandler(handler)
-    source = xml.sax.xmlreader.InputSource(filename)
-    source.setByteStream(io.BytesIO(data))
+    target = _PositionTarget()
+    parser = DefusedXMLParser(
+        target=target, forbid_dtd=True, forbid_entities=True, forbid_external=True
+    )
+    target.expat = parser.parser
     hint_dtd = (
         "PNML needs no DTD; remove the <!DOCTYPE ...> block (smartloc refuses DTDs because they"
         " can declare entity bombs and read local files)"
     )
     try:
-        parser.parse(source)
+        parser.feed(data)
+        parser.close()
     except DTDForbidden as exc:
-        line, column = handler.position()
+        line, column = target.position()
         raise NetFileError.single(
             f"refused a document type declaration (<!DOCTYPE {exc.name} ...>)",
             file=filename,
@@ -149,7 +150,7 @@ def parse_xml(data: bytes, filename: str) -> XmlNode:
             hint=hint_dtd,
         ) from None
     except EntitiesForbidden as exc:
-        line, column = handler.position()
+        line, column = target.position()
         raise NetFileError.single(
             f"refused an entity declaration ({exc.name!r})",
             file=filename,
@@ -158,7 +159,7 @@ def parse_xml(data: bytes, filename: str) -> XmlNode:
             hint=hint_dtd,
         ) from None
     except ExternalReferenceForbidden as exc:
-        line, column = handler.position()
+        line, column = target.position()
         raise NetFileError.single(
             f"refused an external reference ({exc.sysid!r})",
             file=filename,
@@ -166,14 +167,16 @@ def parse_xml(data: bytes, filename: str) -> XmlNode:
             column=column,
             hint="remove the reference; smartloc never reads other files or URLs from a net",
         ) from None
-    except xml.sax.SAXParseException as exc:
+    except ET.ParseError as exc:
+        line, column = exc.position
+        message = str(exc).rsplit(": line", 1)[0]
         raise NetFileError.single(
-            f"not well-formed XML: {exc.getMessage()}",
+            f"not well-formed XML: {message}",
             file=filename,
-            line=exc.getLineNumber(),
-            column=(exc.getColumnNumber() or 0) + 1,
+            line=line,
+            column=column + 1,
             hint="check the file is complete and every tag is closed",
         ) from None
-    if handler.root is None:  # pragma: no cover - expat reports an empty document itself
+    if target.root is None:  # pragma: no cover - expat reports an empty document itself
         raise NetFileError.single("the file holds no XML element", file=filename)
-    return handler.root
+    return target.root
