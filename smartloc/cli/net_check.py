@@ -15,7 +15,7 @@ from smartloc.net.model import ARC_KINDS, Net
 __all__ = ["check", "net_summary", "property_formula_problems", "show"]
 
 _PLAIN_PT_HELP = (
-    "Skip the closure checks (immediate transitions that would fire forever), for plain P/T"
+    "Skip the closure check (immediate transitions that would fire forever), for plain P/T"
     " nets from other tools whose unlabelled transitions are not meant as immediate."
 )
 
@@ -65,12 +65,16 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
             continue
         results.append({"file": str(path), "valid": True, "errors": []})
         if fmt == "text":
-            console.print(
-                f"[bold green]✓[/] {path}: valid ({len(net.places)} places,"
-                f" {len(net.transitions)} transitions, {len(net.events)} events,"
-                f" {len(net.properties)} properties)",
-                markup=True,
+            counts = ", ".join(
+                _count(n, word)
+                for n, word in (
+                    (len(net.places), "place"),
+                    (len(net.transitions), "transition"),
+                    (len(net.events), "event"),
+                    (len(net.properties), "property"),
+                )
             )
+            console.print(f"[bold green]✓[/] {path}: valid ({counts})", markup=True)
     if fmt == "json":
         emit_json({"files": results})
     elif len(files) > 1:
@@ -78,6 +82,12 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
         console.print(f"{len(files) - bad} of {len(files)} files valid", markup=False)
     if any(not r["valid"] for r in results):
         ctx.exit(EXIT_USER_ERROR)
+
+
+def _count(n: int, word: str) -> str:
+    if n == 1:
+        return f"1 {word}"
+    return f"{n} {word[:-1]}ies" if word.endswith("y") else f"{n} {word}s"
 
 
 def property_formula_problems(net: Net, path: Path) -> list[Diagnostic]:

@@ -13,11 +13,12 @@ Every check is an error (a net with any of them is refused). The rules, in plain
 - every arc and every action names an existing place (with a did-you-mean);
 - a place's capacity is at least its initial tokens;
 - an event transition has at least one arc (else dispatching its event does nothing);
-- an immediate transition (no event) that has no input, read or inhibitor arc is *always
-  enabled* and would fire forever in the closure, unless one of its outputs has a capacity
-  that stops it; an immediate transition whose firing leaves the marking unchanged (outputs
-  equal to inputs, e.g. only read arcs) also fires forever once enabled. These two *closure
-  checks* can be turned off for plain P/T nets from other tools (``closure_checks=False``);
+- an immediate transition (no event) that, once enabled, stays enabled fires forever in the
+  closure (a livelock): one whose firing takes no tokens away from any place (outputs >= inputs
+  place by place; e.g. no arcs at all, only read arcs, or outputs equal to inputs), unless a
+  place it fills has a capacity or an inhibitor arc of the transition that eventually stops
+  it. These *closure checks* can be turned off for plain P/T nets from other tools
+  (``closure_checks=False``);
 - a read arc and an input arc on the same place: the transition needs ``max(read, in)``
   tokens and consumes ``in``. With ``read <= in`` the read arc adds nothing and is refused as
   redundant; with ``read > in`` it is meaningful (need more than you take) and allowed;
@@ -129,31 +130,48 @@ def _check_ids(net: Net) -> list[Diagnostic]:
 
 
 def _check_closure(i: int, tr: Transition, capacity: dict[str, int | None]) -> list[Diagnostic]:
-    """Problems of an immediate transition that would fire forever in the closure."""
+    """An immediate transition that, once enabled, stays enabled: it fires forever.
+
+    Firing changes place ``p`` by ``out(p) - in(p)``. When no place loses tokens, every input
+    and read arc stays covered after firing; only a place that *gains* tokens can then stop
+    the transition, through a capacity or an inhibitor arc on it. Without either, the closure
+    never ends once the transition is enabled.
+    """
+    places = set(tr.inputs) | set(tr.outputs)
+    change = {p: tr.outputs.get(p, 0) - tr.inputs.get(p, 0) for p in places}
+    if any(c < 0 for c in change.values()):
+        return []  # it uses up tokens: it stops
+    gaining = [p for p, c in change.items() if c > 0]
+    if any(capacity.get(p) is not None or p in tr.inhibit for p in gaining):
+        return []  # a capacity or an inhibitor on a place it fills stops it
     if not (tr.inputs or tr.read or tr.inhibit):
-        if any(capacity.get(p) is not None for p in tr.outputs):
-            return []  # a capacity on an output stops it
-        return [
-            Diagnostic(
-                f"immediate transition {tr.id!r} is always enabled: with no input,"
-                " read or inhibitor arc it would fire forever in the closure",
-                path=("transitions", i, "id"),
-                element=tr.id,
-                hint="give it an `event`, or an `in`, `read` or `inhibit` arc that guards it",
-            )
-        ]
-    if dict(tr.inputs) == dict(tr.outputs):
-        return [
-            Diagnostic(
-                f"immediate transition {tr.id!r} leaves the marking unchanged (its outputs"
-                " equal its inputs), so once enabled it fires forever in the closure",
-                path=("transitions", i, "out"),
-                element=tr.id,
-                hint="use a `read` arc to test a place without consuming it, or give"
-                " the transition an `event`",
-            )
-        ]
-    return []
+        message = (
+            f"immediate transition {tr.id!r} is always enabled: with no input, read or"
+            " inhibitor arc it would fire forever in the closure"
+        )
+        hint = "give it an `event`, or an `in`, `read` or `inhibit` arc that guards it"
+        path: tuple[str | int, ...] = ("transitions", i, "id")
+    elif not gaining:
+        message = (
+            f"immediate transition {tr.id!r} leaves the marking unchanged (its outputs equal"
+            " its inputs), so once enabled it fires forever in the closure"
+        )
+        hint = (
+            "use a `read` arc to test a place without consuming it, or give the transition"
+            " an `event`"
+        )
+        path = ("transitions", i, "out") if tr.outputs else ("transitions", i, "id")
+    else:
+        message = (
+            f"immediate transition {tr.id!r} never takes more tokens than it gives back, so"
+            " once enabled it stays enabled and fires forever in the closure"
+        )
+        hint = (
+            "let it consume a token it does not give back, put a capacity or an inhibitor"
+            " arc on a place it fills, or give it an `event`"
+        )
+        path = ("transitions", i, "out")
+    return [Diagnostic(message, path=path, element=tr.id, hint=hint)]
 
 
 def _check_arcs(net: Net, *, closure_checks: bool) -> list[Diagnostic]:

@@ -193,3 +193,94 @@ def test_python_built_net_is_checked() -> None:
         transitions=(Transition(id="t", event="E", inputs={"P9": 1}),),
     )
     assert [d.message for d in check_net(n)] == ["in arc to unknown place 'P9'"]
+
+
+# --------------------------------------------------------------------------- against the engine
+# The engine (smartloc.net.engine) is the reference for what "can never fire" and "fires
+# forever" mean: every transition check_net calls dead is never enabled, and every immediate
+# transition it calls always enabled / unchanged-marking livelocks the engine's closure.
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from smartloc.errors import LivelockError  # noqa: E402
+from smartloc.net import engine  # noqa: E402
+from smartloc.net.compiled import compile_net  # noqa: E402
+
+PLACES = ("A", "B", "C")
+
+
+@st.composite
+def one_transition_nets(draw: st.DrawFn) -> Net:
+    arcs = {
+        key: draw(st.dictionaries(st.sampled_from(PLACES), st.integers(1, 3), max_size=3))
+        for key in ("in", "out", "read", "inhibit")
+    }
+    places = []
+    for pid in PLACES:
+        place: dict[str, Any] = {"id": pid}
+        if draw(st.booleans()):
+            place["capacity"] = draw(st.integers(1, 3))
+        places.append(place)
+    event = draw(st.sampled_from([None, "E"]))
+    return Net.model_validate(
+        {"format": 1, "places": places, "transitions": [{"id": "t", "event": event, **arcs}]}
+    )
+
+
+markings = st.lists(st.integers(0, 4), min_size=3, max_size=3)
+
+
+@settings(max_examples=300, deadline=None)
+@given(one_transition_nets(), st.lists(markings, min_size=1, max_size=20))
+def test_dead_transitions_are_never_enabled(net: Net, ms: list[list[int]]) -> None:
+    dead = [d for d in check_net(net) if "can never fire" in d.message]
+    if not dead:
+        return
+    cnet = compile_net(net)
+    for m in ms:
+        assert not engine.is_enabled(cnet, m, "t")
+
+
+@settings(max_examples=300, deadline=None)
+@given(one_transition_nets(), markings)
+def test_closure_problems_livelock_the_engine(net: Net, m: list[int]) -> None:
+    flagged = [d for d in check_net(net) if "fire forever" in d.message]
+    cnet = compile_net(net)
+    capped = [min(n, c) for n, c in zip(m, cnet.capacity, strict=True)]
+    if flagged and engine.is_enabled(cnet, capped, "t"):
+        try:
+            engine.close(cnet, capped, bound=50)
+        except LivelockError as exc:
+            assert exc.cycle == ("t",)
+        else:
+            raise AssertionError("check_net said it fires forever, but the closure ended")
+
+
+@settings(max_examples=300, deadline=None)
+@given(one_transition_nets(), markings)
+def test_accepted_immediate_transition_closure_ends(net: Net, m: list[int]) -> None:
+    """Conversely: a lone immediate transition that check_net accepts never livelocks."""
+    if net.transitions[0].event is not None or check_net(net):
+        return
+    cnet = compile_net(net)
+    capped = [min(n, c) for n, c in zip(m, cnet.capacity, strict=True)]
+    engine.close(cnet, capped, bound=50)
+
+
+@pytest.mark.parametrize(
+    ("transition", "capacity", "flagged"),
+    [
+        ({"id": "t", "read": ["A"], "out": ["B"]}, None, True),  # tests A, fills B forever
+        ({"id": "t", "read": ["A"], "out": ["B"]}, 2, False),  # B's capacity stops it
+        ({"id": "t", "read": ["A"], "inhibit": {"B": 3}, "out": ["B"]}, None, False),
+        ({"id": "t", "in": ["A"], "out": {"A": 2}}, None, True),  # gives back more
+        ({"id": "t", "in": ["A"], "out": ["B"]}, None, False),  # uses A up
+    ],
+)
+def test_self_sustaining_immediate(
+    transition: dict[str, Any], capacity: int | None, flagged: bool
+) -> None:
+    places = [{"id": "A", "tokens": 1}, {"id": "B", "capacity": capacity}]
+    n = net(places=places, transitions=[transition])
+    assert any("fires forever" in d.message for d in check_net(n)) is flagged
