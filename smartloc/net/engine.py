@@ -424,6 +424,8 @@ def _close_ix(cnet: CompiledNet, m: list[int], fired: list[int], bound: int) -> 
                         if m[p] > limit:
                             break
                     else:
+                        if count >= bound:  # a firing beyond the bound: livelock
+                            raise LivelockError(_livelock_cycle(cnet, m, bound), bound)
                         for p, d in change:
                             m[p] += d
                         fired.append(t)
@@ -431,8 +433,6 @@ def _close_ix(cnet: CompiledNet, m: list[int], fired: list[int], bound: int) -> 
                         break
         else:
             return count
-        if count > bound:
-            raise LivelockError(_livelock_cycle(cnet, m, bound), bound)
 
 
 def _livelock_cycle(cnet: CompiledNet, m: Sequence[int], bound: int) -> tuple[str, ...]:
@@ -451,7 +451,7 @@ def _livelock_cycle(cnet: CompiledNet, m: Sequence[int], bound: int) -> tuple[st
                 m = _fire_ix(cnet, m, t)
                 trail.append(t)
                 break
-        else:  # the closure ends after all, just beyond the bound: report its tail
+        else:  # the closure ends after all, beyond the bound: report the firings past it
             break
         key = tuple(m)
         if key in seen:

@@ -269,8 +269,10 @@ def test_run_cycle_memo_returns_the_same_step_and_respects_the_bound() -> None:
     assert run_cycle(cnet, m0, ("Go",)) is first  # memo hit
     assert run_cycle(cnet, list(m0), iter(["Go"])) is first  # any sequence types
     assert run_cycle(cnet, m0, ["Go"], memo=False) == first
-    with pytest.raises(LivelockError):  # the memo never hides a bound violation
+    with pytest.raises(LivelockError) as exc:  # the memo never hides a bound violation
         run_cycle(cnet, m0, ["Go"], bound=3)
+    assert exc.value.cycle == ("c3", "c4")  # no repetition: the firings past the bound
+    assert run_cycle(cnet, m0, ["Go"], bound=5) is first  # exactly the bound is fine
     assert len(cnet.cycle_memo) == 1
 
 
