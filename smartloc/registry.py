@@ -240,7 +240,7 @@ def _load_entry_points(pm: pluggy.PluginManager, distributions: dict[str, tuple[
 def _collect(pm: pluggy.PluginManager, hook_name: str, spec_type: type) -> dict[str, Provided[Any]]:
     table: dict[str, Provided[Any]] = {}
     caller = getattr(pm.hook, hook_name)
-    for impl in reversed(caller.get_hookimpls()):  # registration order
+    for impl in caller.get_hookimpls():  # registration order (pluggy calls them LIFO)
         try:
             result = impl.function()
         except Exception as exc:
