@@ -291,3 +291,75 @@ def test_docs_console_examples_match() -> None:
     expected = (GOLDEN / "several_errors.expected").read_text().splitlines()
     for line in expected[:3]:
         assert f"  tests/net/golden/{line}" in text
+
+
+# --------------------------------------------------------------------------- fuzz: never a crash
+
+SEED_TEXT = (GOLDEN / "valid_full.yaml").read_text(encoding="utf-8")
+junk = st.sampled_from(
+    [
+        ":",
+        "- ",
+        "  ",
+        "\t",
+        "{",
+        "}",
+        "[",
+        "]",
+        ",",
+        "#",
+        "&a ",
+        "*a",
+        "!!str ",
+        "'",
+        '"',
+        "\n",
+        "?",
+        "|",
+        ">",
+        "---\n",
+        "0",
+        "-1",
+        "null",
+        "P9",
+        "in",
+        "out:",
+        "tokens: x",
+        "\x85",
+        "é",
+    ]
+)
+
+
+@st.composite
+def mutated_texts(draw: st.DrawFn) -> str:
+    text = SEED_TEXT
+    for _ in range(draw(st.integers(1, 6))):
+        pos = draw(st.integers(0, len(text)))
+        op = draw(st.sampled_from(["insert", "delete", "dup_line", "drop_line"]))
+        if op == "insert":
+            text = text[:pos] + draw(junk) + text[pos:]
+        elif op == "delete":
+            text = text[:pos] + text[pos + draw(st.integers(1, 8)) :]
+        else:
+            lines = text.split("\n")
+            i = draw(st.integers(0, len(lines) - 1))
+            lines[i : i + 1] = [lines[i], lines[i]] if op == "dup_line" else []
+            text = "\n".join(lines)
+    return text
+
+
+@settings(max_examples=200, deadline=None)
+@given(mutated_texts())
+def test_mutated_files_give_net_or_located_errors(text: str) -> None:
+    try:
+        net = parse_net_yaml(text, "fuzz.yaml")
+    except NetFileError as exc:
+        assert exc.diagnostics
+        n_lines = text.count("\n") + 2
+        for d in exc.diagnostics:
+            assert d.file == "fuzz.yaml"
+            assert d.line is not None and 1 <= d.line <= n_lines, d.format()
+            assert d.message
+        return
+    assert check_net(net) == []
