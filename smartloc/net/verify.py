@@ -118,7 +118,9 @@ class TraceStep:
         fired = " ".join(self.fired) if self.fired else "(nothing fires)"
         if self.livelock:
             return f"{head}: {fired} then forever {' -> '.join(self.livelock)} -> ... (livelock)"
-        marking = _marking_text(self.marking or {})
+        if self.marking is None:
+            return f"{head}: {fired} -> ..."
+        marking = _marking_text(self.marking)
         if not self.events and not self.fired:
             return f"start -> {marking}"
         return f"{head}: {fired} -> {marking}"
@@ -319,7 +321,7 @@ def plain_state_space(cnet: CompiledNet, options: VerifyOptions) -> tuple[StateS
         action_labels=labels,
         edge_fired=None,
         transitions=cnet.transitions,
-        events=tuple(cnet.net.events),
+        events=tuple(dict.fromkeys([*cnet.net.events, *cnet.transitions])),
         complete=rg.complete,
     )
     return space, time.perf_counter() - t0
@@ -524,7 +526,7 @@ def verify_net(
         else:
             got = plain_graph()
             if isinstance(got, UserError):
-                results.append(_plain_failure(prop, f, got))
+                results.append(_plain_failure(prop, f, got, cnet))
                 continue
             space, checker = got
         ex = checker.explain(f)
@@ -537,6 +539,9 @@ def verify_net(
             )
         if graph_obj is not None and graph_obj.livelocks:
             notes.append("the behaviour graph leaves out the cycles that livelock (see above)")
+        if graph_obj is not None and not graph_obj.initial:
+            conclusive = False
+            notes.append("the start-up closure never ends: there is no stable marking to check")
         results.append(
             PropertyResult(
                 name=prop.name,
@@ -560,7 +565,36 @@ def verify_net(
     )
 
 
-def _plain_failure(prop: Property, f: Formula, exc: UserError) -> PropertyResult:
+def _pump_trace(
+    cnet: CompiledNet, place: str, prefix: Sequence[str], pump: Sequence[str], k: int
+) -> tuple[TraceStep, ...]:
+    """Replay ``prefix`` then ``pump`` until ``place`` holds more than ``k`` tokens.
+
+    Falls back to a single summary step when the sequence does not replay on its own (a
+    Karp-Miller witness may need other places pumped first).
+    """
+    from smartloc.errors import TransitionNotEnabledError
+    from smartloc.net.engine import fire, initial_marking, marking_to_dict
+
+    m = initial_marking(cnet)
+    steps = [TraceStep((), (), marking_to_dict(cnet, m))]
+    col = cnet.place_index[place]
+    try:
+        for t in prefix:
+            m = fire(cnet, m, t)
+            steps.append(TraceStep((), (t,), marking_to_dict(cnet, m)))
+        rounds = 0
+        while m[col] <= k and pump and rounds <= k + 1 and len(steps) < 1000:
+            for t in pump:
+                m = fire(cnet, m, t)
+                steps.append(TraceStep((), (t,), marking_to_dict(cnet, m)))
+            rounds += 1
+    except TransitionNotEnabledError:
+        return (TraceStep((), (*prefix, *pump, *pump), None),)
+    return tuple(steps)
+
+
+def _plain_failure(prop: Property, f: Formula, exc: UserError, cnet: CompiledNet) -> PropertyResult:
     """A plain-graph property when the graph cannot be built (unbounded net, limits)."""
     from smartloc.errors import UnboundedNetError
 
@@ -573,7 +607,7 @@ def _plain_failure(prop: Property, f: Formula, exc: UserError) -> PropertyResult
             graph=prop.graph,
             holds=False,
             expected=prop.expected,
-            trace=(TraceStep((), (*prefix, *pump, *pump), None),),
+            trace=_pump_trace(cnet, place, prefix, pump, k),
             notes=(
                 f"the net is unbounded: {place} grows without limit when"
                 f" [{' '.join(pump)}] repeats after [{' '.join(prefix)}] (Karp-Miller)",

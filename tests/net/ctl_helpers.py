@@ -52,7 +52,7 @@ def kripke(
         actions=tuple(actions),
         action_labels=tuple(frozenset({a}) for a in actions),
         transitions=tuple(actions),
-        events=tuple(actions),
+        events=tuple(dict.fromkeys([*actions, "a", "b"])),
     )
 
 

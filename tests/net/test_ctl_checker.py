@@ -166,3 +166,15 @@ def test_satisfaction_sets_are_cached_and_read_only() -> None:
     assert checker.sat(parse_formula("EF q")) is a
     with pytest.raises(ValueError):
         a[0] = False
+
+
+def test_unknown_names_in_direct_api_use() -> None:
+    from smartloc.errors import UnknownNameError
+
+    checker = Checker(CHAIN)
+    with pytest.raises(UnknownNameError, match="no place 'x'"):
+        checker.holds(parse_formula("EF x"))
+    with pytest.raises(UnknownNameError, match="no event 'zz'"):
+        checker.holds(parse_formula("EX[zz] p"))
+    with pytest.raises(UnknownNameError, match="did you mean 'tau'"):
+        checker.holds(parse_formula("fireable(tauu)"))

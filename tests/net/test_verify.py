@@ -202,6 +202,9 @@ def test_unbounded_net_on_the_plain_graph() -> None:
     report = verify_net(net)
     b, other = report.properties
     assert not b.holds and b.conclusive and "unbounded" in b.notes[0] and "B" in b.notes[0]
+    # the trace replays the pumping sequence until B exceeds the bound
+    assert b.trace[0].marking == {"A": 1}
+    assert b.trace[-1].marking == {"A": 1, "B": 6}
     assert not other.conclusive and not other.passed
 
 
@@ -339,3 +342,22 @@ def test_property_diagnostics_for_net_checkers(tmp_path: Path) -> None:
     diags = property_diagnostics(load_net(path), file=str(path))
     assert [d.element for d in diags] == ["P99", None]
     assert all(d.line is not None for d in diags)
+
+
+def test_start_up_livelock_makes_everything_inconclusive() -> None:
+    net = Net.model_validate(
+        {
+            "format": 1,
+            "places": [{"id": "A", "tokens": 1}, {"id": "B"}],
+            "transitions": [
+                {"id": "ab", "in": ["A"], "out": ["B"]},
+                {"id": "ba", "in": ["B"], "out": ["A"]},
+            ],
+            "properties": [{"name": "p", "formula": "AG A"}],
+        }
+    )
+    report = verify_net(net)
+    livelock, p = report.properties
+    assert livelock.name == "livelock_free" and not livelock.passed
+    assert livelock.trace[0].livelock == ("ab", "ba")
+    assert not p.conclusive and not p.passed

@@ -27,12 +27,14 @@ breadth-first search for ``EF``/``AG``/``EU``/``AU`` and ``EX``/``AX``; for ``EG
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
+from smartloc.errors import UnknownNameError
 from smartloc.net.ctl.ast import (
     BinBool,
     BoolConst,
@@ -197,6 +199,7 @@ class Checker:
         self.out_degree: IntArray = np.diff(self._fwd_ptr)
         self.has_succ: BoolArray = self.out_degree > 0
         self._cache: dict[Formula, BoolArray] = {}
+        self._place_col = {p: i for i, p in enumerate(space.places)}
 
     # ------------------------------------------------------------------ public
     def sat(self, f: Formula) -> BoolArray:
@@ -243,6 +246,9 @@ class Checker:
     def _edge_mask(self, events: Sequence[str]) -> BoolArray | None:
         if not events:
             return None
+        for e in events:
+            if self.space.events and e not in self.space.events:
+                raise _unknown("event", e, self.space.events)
         want = set(events)
         ok = np.array([want <= labels for labels in self.space.action_labels], dtype=bool)
         if ok.size == 0:
@@ -252,6 +258,8 @@ class Checker:
 
     def _fires_mask(self, t: str) -> BoolArray:
         sp = self.space
+        if sp.transitions and t not in sp.transitions:
+            raise _unknown("transition", t, sp.transitions)
         if sp.edge_fired is None:
             idx = [i for i, a in enumerate(sp.actions) if a == t]
             return np.isin(sp.edge_action, idx)
@@ -267,7 +275,9 @@ class Checker:
         if isinstance(e, Num):
             return np.full(self.n, e.value, dtype=np.int64)
         if isinstance(e, PlaceRef):
-            col = self.space.places.index(e.name)
+            col = self._place_col.get(e.name)
+            if col is None:
+                raise _unknown("place", e.name, self.space.places)
             return np.asarray(self.space.markings[:, col], dtype=np.int64)
         left, right = self._expr(e.left), self._expr(e.right)
         if e.op == "+":
@@ -532,6 +542,12 @@ class Checker:
             _note(notes, _universal_note(f, positive))
             return here
         return here
+
+
+def _unknown(kind: str, name: str, known: Sequence[str]) -> UnknownNameError:
+    close = difflib.get_close_matches(name, list(known), n=3, cutoff=0.5)
+    hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+    return UnknownNameError(f"the state space has no {kind} {name!r}{hint}")
 
 
 def _universal_note(f: Formula, positive: bool) -> str | None:
