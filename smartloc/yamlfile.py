@@ -507,8 +507,14 @@ def _plain_message(
         hint = f"add `{key}: ...`"
         if parent is not None:
             for name, info in parent.model_fields.items():
-                if key in (name, info.alias) and info.description:
-                    hint += f" ({info.description})"
+                if key not in (name, info.alias):
+                    continue
+                choices = typing.get_args(info.annotation)
+                if typing.get_origin(info.annotation) is typing.Literal and len(choices) == 1:
+                    hint = f"add `{key}: {choices[0]}`"
+                elif info.description:
+                    what = info.description.rstrip(".")
+                    hint += f" — {what[:1].lower()}{what[1:]}"
         return f"required key {key!r} is missing", hint, False
     if kind in _TYPE_WORDS:
         return f"expected {_TYPE_WORDS[kind]}, got {got}", _TYPE_HINTS.get(kind, ""), False
