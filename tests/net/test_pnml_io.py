@@ -6,6 +6,7 @@ import re
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
@@ -60,7 +61,7 @@ def test_standard_net_is_read() -> None:
     doc = parse_pnml(_doc(SIMPLE), "t.pnml")
     net = doc.net
     assert doc.dialect == "pnml-ptnet"
-    assert net.name == "n"
+    assert net.name == ""  # no <name>: the id "n" is not a name
     assert net.places == (Place(id="p1", label="start", tokens=2), Place(id="p2"))
     (t,) = net.transitions
     assert (t.id, t.label, t.inputs, t.outputs, t.event) == (
@@ -73,9 +74,14 @@ def test_standard_net_is_read() -> None:
     assert doc.positions["p1"][0] == 5 and doc.positions["a1"][0] == 9
 
 
-def test_net_name_label_wins_over_id() -> None:
+def test_net_name_is_the_name_label_or_the_file_stem(tmp_path: Path) -> None:
     net = parse_pnml(_doc(SIMPLE, net_extra="<name><text> Model </text></name>"), "t").net
     assert net.name == "Model"
+    path = tmp_path / "my_model.pnml"
+    path.write_bytes(_doc(SIMPLE))
+    assert load_pnml(path).name == "my_model"
+    nameless = Net(format=1, places=(Place(id="P1"),))
+    assert parse_pnml(dump_pnml(nameless).encode(), "t").net == nameless
 
 
 def test_nested_pages_are_flattened_in_document_order() -> None:
@@ -689,7 +695,7 @@ def _nets(draw: st.DrawFn) -> Net:
     )
     return Net(
         format=1,
-        name=draw(_label.filter(bool)),
+        name=draw(_label),
         description=draw(_xml_text),
         places=places,
         transitions=transitions,

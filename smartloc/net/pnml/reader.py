@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import MappingProxyType
 from typing import Literal
@@ -375,7 +375,8 @@ def _located(
 
 
 def _net_name(net: XmlNode) -> str:
-    return label_text(net) or net.attrib.get("id", "")
+    # The net's <name> is its label; the id stays an id (PIPE's "Net-One" names nothing).
+    return label_text(net)
 
 
 def parse_pnml(
@@ -672,6 +673,8 @@ def read_pnml(
 ) -> PnmlDocument:
     """Read and check a PNML file into a :class:`PnmlDocument` (net, dialect, warnings).
 
+    A net without a ``<name>`` is named after the file (its stem), as YAML nets are.
+
     Args:
         path: The file.
         net_id: Which ``<net>`` to read when the file holds several.
@@ -687,7 +690,11 @@ def read_pnml(
         raise NetFileError.single("no such file", file=str(path), hint="check the path") from None
     except OSError as exc:
         raise NetFileError.single(f"cannot read the file: {exc.strerror}", file=str(path)) from None
-    return parse_pnml(data, str(path), net_id=net_id, closure_checks=closure_checks)
+    doc = parse_pnml(data, str(path), net_id=net_id, closure_checks=closure_checks)
+    if doc.net.name:
+        return doc
+    # Like a YAML net without a name, a nameless PNML net is named after its file.
+    return replace(doc, net=doc.net.model_copy(update={"name": file.stem}))
 
 
 def load_pnml(path: str | Path, *, net_id: str | None = None, closure_checks: bool = True) -> Net:
