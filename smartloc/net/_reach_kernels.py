@@ -4,8 +4,10 @@ States are rows of ``W`` uint64 words; place ``p`` occupies bits ``shift[p]`` to
 ``shift[p] + bits[p] - 1`` of word ``word[p]`` (a field never straddles two words). Because
 every field stays in range, firing transition ``t`` adds the same packed constant
 ``delta[t]`` to the row (two's-complement wrap-around does the subtraction), so a successor
-costs ``W`` additions. Duplicates are removed with an open-addressing hash table of state
-numbers (linear probing, power-of-two size, load kept under one half).
+costs ``W`` additions. Duplicates are removed with an open-addressing hash table (linear
+probing, power-of-two size, load kept under one half) whose slots hold the state number
+*and* its packed row, ``[id + 1, word 0, ..., word W-1]``: a lookup touches one cache line
+instead of two (the slot, then the row in the state array).
 
 The BFS is resumable: :func:`bfs_chunk` expands states ``head, head + 1, ...`` in discovery
 order (a FIFO queue for free) and returns to Python when the frontier is empty, a chunk is
@@ -61,13 +63,20 @@ def _hash_row(row: np.ndarray) -> np.uint64:  # pragma: no cover - compiled
 
 @njit(cache=True)
 def rebuild_table(keys: np.ndarray, n_states: int, table: np.ndarray) -> None:  # pragma: no cover
-    """Insert states ``0 .. n_states - 1`` of ``keys`` into an empty ``table`` (0 = free)."""
+    """Insert states ``0 .. n_states - 1`` of ``keys`` into an empty ``table``.
+
+    ``table`` is ``(size, W + 1)`` uint64; column 0 is ``id + 1`` (0 = free slot), the other
+    columns the packed row.
+    """
     mask = np.uint64(table.shape[0] - 1)
+    W = keys.shape[1]
     for s in range(n_states):
         idx = _hash_row(keys[s]) & mask
-        while table[idx] != 0:
+        while table[idx, 0] != 0:
             idx = (idx + np.uint64(1)) & mask
-        table[idx] = s + 1
+        table[idx, 0] = np.uint64(s + 1)
+        for w in range(W):
+            table[idx, w + 1] = keys[s, w]
 
 
 @njit(cache=True)
@@ -178,15 +187,14 @@ def bfs_chunk(
                 succ[w] = row[w] + delta[t, w]
             idx = _hash_row(succ) & tmask
             dst = -1
-            while table[idx] != 0:
-                cand = table[idx] - 1
+            while table[idx, 0] != 0:
                 same = True
                 for w in range(W):
-                    if keys[cand, w] != succ[w]:
+                    if table[idx, w + 1] != succ[w]:
                         same = False
                         break
                 if same:
-                    dst = cand
+                    dst = np.int64(table[idx, 0]) - 1
                     break
                 idx = (idx + np.uint64(1)) & tmask
             if dst < 0:
@@ -195,9 +203,10 @@ def bfs_chunk(
                     status = STATUS_MAX_STATES
                     break
                 dst = n_states
+                table[idx, 0] = np.uint64(dst + 1)
                 for w in range(W):
                     keys[dst, w] = succ[w]
-                table[idx] = dst + 1
+                    table[idx, w + 1] = succ[w]
                 parent_edge[dst] = n_edges
                 n_states += 1
             edge_src[n_edges] = head

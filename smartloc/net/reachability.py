@@ -375,7 +375,7 @@ def _delta(cnet: CompiledNet, layout: PackedLayout) -> U64Array:
 @dataclass
 class _Buffers:
     keys: U64Array
-    table: IntArray
+    table: U64Array
     parent_edge: IntArray
     edge_src: npt.NDArray[np.int32]
     edge_dst: npt.NDArray[np.int32]
@@ -386,7 +386,7 @@ class _Buffers:
     def start(cls, initial: U64Array, state_cap: int, edge_cap: int) -> _Buffers:
         keys = np.zeros((state_cap, initial.shape[0]), dtype=np.uint64)
         keys[0] = initial
-        table = np.zeros(_pow2(4 * state_cap), dtype=np.int64)
+        table = np.zeros((_pow2(4 * state_cap), initial.shape[0] + 1), dtype=np.uint64)
         kern.rebuild_table(keys, 1, table)
         parent = np.full(state_cap, -1, dtype=np.int64)
         return cls(
@@ -400,23 +400,23 @@ class _Buffers:
         )
 
     def grow(self, n_tr: int) -> None:
+        """Make room for one more expansion (``n_tr`` states and edges at most).
+
+        Arrays grow in place with ``ndarray.resize`` (``realloc``; large blocks are remapped,
+        not copied); no view of them exists outside this object.
+        """
         n_states, _, n_edges, _ = (int(x) for x in self.counters)
         if n_states + n_tr > self.keys.shape[0]:
             new_cap = max(2 * self.keys.shape[0], n_states + n_tr)
-            keys = np.zeros((new_cap, self.keys.shape[1]), dtype=np.uint64)
-            keys[:n_states] = self.keys[:n_states]
-            parent = np.full(new_cap, -1, dtype=np.int64)
-            parent[:n_states] = self.parent_edge[:n_states]
-            self.keys, self.parent_edge = keys, parent
+            self.keys.resize((new_cap, self.keys.shape[1]), refcheck=False)
+            self.parent_edge.resize(new_cap, refcheck=False)
         if n_edges + n_tr > self.edge_src.shape[0]:
             new_cap = max(2 * self.edge_src.shape[0], n_edges + n_tr)
-            for name in ("edge_src", "edge_dst", "edge_tr"):
-                old = getattr(self, name)
-                new = np.zeros(new_cap, dtype=np.int32)
-                new[:n_edges] = old[:n_edges]
-                setattr(self, name, new)
+            for a in (self.edge_src, self.edge_dst, self.edge_tr):
+                a.resize(new_cap, refcheck=False)
         if 2 * (n_states + n_tr) > self.table.shape[0]:
-            self.table = np.zeros(_pow2(4 * (n_states + n_tr)), dtype=np.int64)
+            width = self.keys.shape[1] + 1
+            self.table = np.zeros((_pow2(4 * (n_states + n_tr)), width), dtype=np.uint64)
             kern.rebuild_table(self.keys, n_states, self.table)
 
 
@@ -579,15 +579,16 @@ def _run(
     seconds = time.perf_counter() - start
     if progress is not None:
         progress(_info(buf.counters, seconds))
-    packed = buf.keys[:n_states].copy()
-    packed.setflags(write=False)
-    arrays = []
+    # Shrink the buffers in place to their used length (no copy), then freeze them.
+    buf.table = np.zeros((0, 0), dtype=np.uint64)
+    buf.keys.resize((n_states, buf.keys.shape[1]), refcheck=False)
+    buf.parent_edge.resize(n_states, refcheck=False)
     for a in (buf.edge_src, buf.edge_dst, buf.edge_tr):
-        arr = a[:n_edges].copy()
-        arr.setflags(write=False)
-        arrays.append(arr)
-    parent = buf.parent_edge[:n_states].copy()
-    parent.setflags(write=False)
+        a.resize(n_edges, refcheck=False)
+    packed, parent = buf.keys, buf.parent_edge
+    arrays = [buf.edge_src, buf.edge_dst, buf.edge_tr]
+    for a in (packed, parent, *arrays):
+        a.setflags(write=False)
     complete = stop_reason is None
     return ReachabilityGraph(
         places=cnet.places,
