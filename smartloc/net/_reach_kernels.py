@@ -186,7 +186,7 @@ def bfs_chunk(
             for w in range(W):
                 succ[w] = row[w] + delta[t, w]
             idx = _hash_row(succ) & tmask
-            dst = -1
+            dst = np.int64(-1)
             while table[idx, 0] != 0:
                 same = True
                 for w in range(W):

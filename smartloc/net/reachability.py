@@ -412,8 +412,8 @@ class _Buffers:
             self.parent_edge.resize(new_cap, refcheck=False)
         if n_edges + n_tr > self.edge_src.shape[0]:
             new_cap = max(2 * self.edge_src.shape[0], n_edges + n_tr)
-            for a in (self.edge_src, self.edge_dst, self.edge_tr):
-                a.resize(new_cap, refcheck=False)
+            for edge_array in (self.edge_src, self.edge_dst, self.edge_tr):
+                edge_array.resize(new_cap, refcheck=False)
         if 2 * (n_states + n_tr) > self.table.shape[0]:
             width = self.keys.shape[1] + 1
             self.table = np.zeros((_pow2(4 * (n_states + n_tr)), width), dtype=np.uint64)
@@ -583,12 +583,13 @@ def _run(
     buf.table = np.zeros((0, 0), dtype=np.uint64)
     buf.keys.resize((n_states, buf.keys.shape[1]), refcheck=False)
     buf.parent_edge.resize(n_states, refcheck=False)
-    for a in (buf.edge_src, buf.edge_dst, buf.edge_tr):
-        a.resize(n_edges, refcheck=False)
-    packed, parent = buf.keys, buf.parent_edge
     arrays = [buf.edge_src, buf.edge_dst, buf.edge_tr]
-    for a in (packed, parent, *arrays):
-        a.setflags(write=False)
+    for edge_array in arrays:
+        edge_array.resize(n_edges, refcheck=False)
+        edge_array.setflags(write=False)
+    packed, parent = buf.keys, buf.parent_edge
+    packed.setflags(write=False)
+    parent.setflags(write=False)
     complete = stop_reason is None
     return ReachabilityGraph(
         places=cnet.places,
