@@ -145,3 +145,42 @@ def render(
         emit_json({"world": w.name, "output": str(path), "subdivisions": len(w.cells)})
     else:
         out_console().print(f"wrote {path} ({w.name}, {len(w.cells)} subdivisions)")
+
+
+@world.command("map")
+@click.argument("world_name", metavar="WORLD")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="ROS map YAML to write (the PGM image goes beside it).",
+)
+@click.option("--resolution", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Cell size, metres (default: the world's grid_resolution_m).")  # fmt: skip
+@click.option("--overwrite", is_flag=True, help="Replace existing files.")
+@format_option
+def map_cmd(
+    world_name: str, output: Path, resolution: float | None, overwrite: bool, fmt: str
+) -> None:
+    """Rasterise a world into a ROS map (YAML + PGM) for the localizers.
+
+    \b
+    Example:
+      smartloc world map exhibition_hall -o maps/hall.yaml
+    """
+    from smartloc.maps.ros_map import write_ros_map
+    from smartloc.sim.rasterize import rasterize_world
+    from smartloc.sim.world import load_world
+
+    w = load_world(world_name)
+    grid = rasterize_world(w, resolution)
+    yaml_path, image = write_ros_map(grid, output, overwrite=overwrite)
+    info = {"world": w.name, "yaml": str(yaml_path), "image": str(image), **grid.describe()}
+    if fmt == "json":
+        emit_json(info)
+    else:
+        h, wd = grid.shape
+        out_console().print(
+            f"wrote {yaml_path} and {image} ({wd} × {h} cells of {grid.resolution:g} m)"
+        )

@@ -64,9 +64,11 @@ def rasterize_world(
     """
     res = float(resolution if resolution is not None else world.model.grid_resolution_m)
     xmin, ymin, xmax, ymax = world.bounds
-    ox, oy = xmin - margin, ymin - margin
-    width = math.ceil((xmax - xmin + 2 * margin) / res)
-    height = math.ceil((ymax - ymin + 2 * margin) / res)
+    # the origin on a multiple of the cell size, so cell edges fall on round coordinates
+    ox = math.floor((xmin - margin) / res + 1e-9) * res
+    oy = math.floor((ymin - margin) / res + 1e-9) * res
+    width = math.ceil((xmax + margin - ox) / res - 1e-9)
+    height = math.ceil((ymax + margin - oy) / res - 1e-9)
     occupied = np.zeros((height, width), dtype=bool)
     samples = _wall_samples(world, res / 4.0)
     cols = np.floor((samples[:, 0] - ox) / res).astype(np.int64)

@@ -31,6 +31,7 @@ from smartloc.io.carmen import write_carmen
 from smartloc.io.records import LaserScan, OdometryReading, TruePose
 from smartloc.io.tum import write_tum
 from smartloc.maps.grid import OccupancyGrid
+from smartloc.maps.ros_map import write_ros_map
 from smartloc.se2 import Pose2D, compose, wrap_angle
 from smartloc.sim.motion import GridPlanner, MotionController, MotionOptions, Wander
 from smartloc.sim.people import Crowd
@@ -319,7 +320,8 @@ def write_simulation(sim: Simulator, frames: int, out_dir: str | Path) -> dict[s
     Files written into ``out_dir`` (created): ``sim.log`` (CARMEN: ``ODOM`` per frame,
     ``FLASER`` or ``ROBOTLASER1`` per scan, ``TRUEPOS`` ground truth per frame), ``truth.tum``
     (true poses, TUM format), ``odometry.tum`` (odometry poses in the odom frame),
-    ``frames.jsonl`` (every frame with the sonar ranges, replayable by ``smartloc run``) and
+    ``frames.jsonl`` (every frame with the sonar ranges, replayable by ``smartloc run``),
+    ``map.yaml`` + ``map.pgm`` (the world rasterised, ROS map_server format) and
     ``summary.json``.
 
     Args:
@@ -369,7 +371,11 @@ def write_simulation(sim: Simulator, frames: int, out_dir: str | Path) -> dict[s
     write_tum(out / "truth.tum", stamps, np.array(truths).reshape(-1, 3), comment=comment)
     write_tum(out / "odometry.tum", stamps, np.array(odos).reshape(-1, 3), comment=comment)
     write_frames_jsonl(out / "frames.jsonl", kept)
+    write_ros_map(sim.grid, out / "map.yaml", overwrite=True)
     summary = sim.summary().to_dict()
-    summary["files"] = ["sim.log", "truth.tum", "odometry.tum", "frames.jsonl", "summary.json"]
+    summary["files"] = [
+        "sim.log", "truth.tum", "odometry.tum", "frames.jsonl", "map.yaml", "map.pgm",
+        "summary.json",
+    ]  # fmt: skip
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     return summary

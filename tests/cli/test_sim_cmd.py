@@ -41,7 +41,7 @@ def test_same_seed_same_bytes_other_seed_other_bytes(tmp_path: Path) -> None:
             ["office_floor", "--steps", "80", "--seed", str(seed), "--out", str(tmp_path / name)]
         )
         assert code == 0, text
-    for f in ("sim.log", "truth.tum", "odometry.tum", "frames.jsonl", "summary.json"):
+    for f in ("sim.log", "truth.tum", "odometry.tum", "frames.jsonl", "map.pgm", "summary.json"):
         assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
     assert (tmp_path / "a" / "sim.log").read_bytes() != (tmp_path / "c" / "sim.log").read_bytes()
 

@@ -61,3 +61,21 @@ def test_world_check_ok(tmp_path: Path) -> None:
     r = CliRunner().invoke(main, ["world", "check", "corridor", "--format", "json"])
     assert r.exit_code == 0
     assert json.loads(r.output)["ok"] is True
+
+
+def test_world_map_writes_a_ros_map_that_reads_back(tmp_path: Path) -> None:
+    from smartloc.maps.ros_map import read_ros_map
+    from smartloc.sim.rasterize import rasterize_world
+    from smartloc.sim.world import load_world
+
+    out = tmp_path / "office.yaml"
+    r = CliRunner().invoke(
+        main, ["world", "map", "office_floor", "-o", str(out), "--format", "json"]
+    )
+    assert r.exit_code == 0, r.output
+    grid = read_ros_map(out)
+    expected = rasterize_world(load_world("office_floor"))
+    assert grid.shape == expected.shape
+    assert (grid.occupied == expected.occupied).all() and (grid.unknown == expected.unknown).all()
+    again = CliRunner().invoke(main, ["world", "map", "office_floor", "-o", str(out)])
+    assert again.exit_code == 2  # refuses to overwrite without --overwrite
