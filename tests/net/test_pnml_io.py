@@ -390,6 +390,18 @@ def test_pipe_coloured_tokens_are_refused() -> None:
     assert "several colours" in diag.message and diag.element == "p"
 
 
+def test_read_arcs_by_type_element_or_attribute() -> None:
+    body = """<page id="g"><place id="p"><initialMarking><text>2</text></initialMarking></place>
+      <place id="q"/><transition id="t" /><transition id="u"/>
+      <arc id="a" source="p" target="t"><type value="test"/></arc>
+      <arc id="b" source="t" target="q"/>
+      <arc id="c" source="p" target="u" type="read"><inscription><text>2</text></inscription></arc>
+      <arc id="d" source="u" target="q"/></page>"""
+    net = parse_pnml(_doc(body), "t").net
+    assert (net.transition("t").read, net.transition("t").inputs) == ({"p": 1}, {})
+    assert net.transition("u").read == {"p": 2}
+
+
 def test_unknown_arc_type_and_backwards_inhibitor() -> None:
     data = b"""<pnml><net id="n" type="P/T net"><place id="p"/><transition id="t"/>
       <arc id="a" source="p" target="t"><type value="reset"/></arc>
