@@ -397,7 +397,7 @@ def test_read_arcs_by_type_element_or_attribute() -> None:
       <arc id="b" source="t" target="q"/>
       <arc id="c" source="p" target="u" type="read"><inscription><text>2</text></inscription></arc>
       <arc id="d" source="u" target="q"/></page>"""
-    net = parse_pnml(_doc(body), "t").net
+    net = parse_pnml(_doc(body), "t", closure_checks=False).net
     assert (net.transition("t").read, net.transition("t").inputs) == ({"p": 1}, {})
     assert net.transition("u").read == {"p": 2}
 
