@@ -44,6 +44,22 @@ _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _S30 = np.uint64(30)
 _S27 = np.uint64(27)
 _S31 = np.uint64(31)
+_DEBRUIJN_INT = 0x03F79D71B4CB0A89
+_DEBRUIJN = np.uint64(_DEBRUIJN_INT)
+_S58 = np.uint64(58)
+
+
+def _debruijn_index() -> np.ndarray:
+    """Bit position of ``1 << i`` from ``((1 << i) * DEBRUIJN mod 2**64) >> 58``."""
+    out = np.zeros(64, dtype=np.int64)
+    for i in range(64):
+        out[(((1 << i) * _DEBRUIJN_INT) % (1 << 64)) >> 58] = i
+    out.setflags(write=False)
+    return out
+
+
+#: Read-only lookup table (numba freezes it into the compiled code).
+_DEBRUIJN_INDEX = _debruijn_index()
 
 
 @njit(cache=True, inline="always")
@@ -93,6 +109,10 @@ def bfs_chunk(
     fmask: np.ndarray,
     req_mask: np.ndarray,
     zero_mask: np.ndarray,
+    always: np.ndarray,
+    trig_mask: np.ndarray,
+    trig_ptr: np.ndarray,
+    trig_tr: np.ndarray,
     need_ptr: np.ndarray,
     need_place: np.ndarray,
     need_val: np.ndarray,
@@ -115,7 +135,10 @@ def bfs_chunk(
     ``req_mask[t]`` holds the bits that must be set (one-bit fields of places ``t`` needs one
     token in) and ``zero_mask[t]`` the fields that must be zero (inhibitor arcs of weight 1):
     two word tests per word decide most transitions. ``need_*`` and ``inh_*`` list the other
-    arcs, ``(place, tokens)``.
+    arcs, ``(place, tokens)``. Only *candidate* transitions are tested: those in ``always``
+    and those whose trigger bit (a one-bit place they need a token in, bits of
+    ``trig_mask``) is set; bit ``b`` of word ``w`` triggers
+    ``trig_tr[trig_ptr[64 * w + b] : trig_ptr[64 * w + b + 1]]``.
     ``lim_*`` lists, per transition, ``(place, limit)``: enabled only while ``M[p] <= limit``
     (capacities). ``ovf_*`` lists ``(place, limit)`` for the field widths: an enabled
     transition with ``M[p] > limit`` would overflow the field of ``p``; the kernel then stops
@@ -131,6 +154,7 @@ def bfs_chunk(
     W = keys.shape[1]
     tmask = np.uint64(table.shape[0] - 1)
     succ = np.zeros(W, dtype=np.uint64)
+    cand = np.zeros(n_tr, dtype=np.int64)
     status = STATUS_DONE
     while head < n_states:
         if head >= head_limit:
@@ -145,7 +169,21 @@ def bfs_chunk(
             break
         row = keys[head]
         stop = False
-        for t in range(n_tr):
+        n_cand = 0
+        for k in range(always.shape[0]):
+            cand[n_cand] = always[k]
+            n_cand += 1
+        for w in range(W):
+            x = row[w] & trig_mask[w]
+            while x != 0:
+                low = x & (~x + np.uint64(1))
+                x ^= low
+                g = 64 * w + _DEBRUIJN_INDEX[(low * _DEBRUIJN) >> _S58]
+                for k in range(trig_ptr[g], trig_ptr[g + 1]):
+                    cand[n_cand] = trig_tr[k]
+                    n_cand += 1
+        for ci in range(n_cand):
+            t = cand[ci]
             ok = True
             for w in range(W):
                 if (row[w] & req_mask[t, w]) != req_mask[t, w] or (row[w] & zero_mask[t, w]):

@@ -177,7 +177,7 @@ class ReachabilityGraph:
     """An explicit reachability graph: markings as packed rows, edges as three arrays.
 
     State ``0`` is the initial marking; states are numbered in breadth-first discovery order
-    and edges are sorted by source state, then transition, so the first edge into each state
+    and edges are sorted by source state, so the first edge into each state
     (``parent_edge``) gives a shortest firing sequence to it.
 
     Attributes:
@@ -360,6 +360,34 @@ def _masks(layout: PackedLayout, select: npt.NDArray[np.bool_], field: IntArray)
     return out
 
 
+def _triggers(
+    layout: PackedLayout, by_bit: npt.NDArray[np.bool_]
+) -> tuple[IntArray, U64Array, IntArray, IntArray]:
+    """Index transitions by a trigger bit, so a state tests only its candidate transitions.
+
+    A transition that needs a token in a one-bit place is triggered by the first such place;
+    the others are always candidates (see ``bfs_chunk``).
+    """
+    n_tr = by_bit.shape[0]
+    n_bits = layout.n_words * _WORD_BITS
+    trig_mask = np.zeros(layout.n_words, dtype=np.uint64)
+    by_global: list[list[int]] = [[] for _ in range(n_bits)]
+    always = []
+    for t in range(n_tr):
+        places = np.flatnonzero(by_bit[t])
+        if len(places) == 0:
+            always.append(t)
+            continue
+        p = int(places[0])
+        w, b = int(layout.word[p]), int(layout.shift[p])
+        trig_mask[w] |= np.uint64(1 << b)
+        by_global[w * _WORD_BITS + b].append(t)
+    ptr = np.zeros(n_bits + 1, dtype=np.int64)
+    np.cumsum([len(x) for x in by_global], out=ptr[1:])
+    flat = np.array([t for x in by_global for t in x], dtype=np.int64)
+    return np.array(always, dtype=np.int64), trig_mask, ptr, flat
+
+
 def _delta(cnet: CompiledNet, layout: PackedLayout) -> U64Array:
     n_tr = cnet.n_transitions
     out = np.zeros((n_tr, layout.n_words), dtype=np.uint64)
@@ -509,6 +537,7 @@ def _run(
     by_zero = cnet.inhibit == 1  # tested by zero_mask
     req_mask = _masks(layout, by_bit, layout.field_max * 0 + 1)
     zero_mask = _masks(layout, by_zero, layout.field_max)
+    always, trig_mask, trig_ptr, trig_tr = _triggers(layout, by_bit)
     need_ptr, need_place, need_val = _csr(cnet.need, (cnet.need > 0) & ~by_bit)
     inh_ptr, inh_place, inh_val = _csr(cnet.inhibit, (cnet.inhibit > 0) & ~by_zero)
     finite = (cnet.capacity != UNBOUNDED)[None, :]
@@ -539,6 +568,10 @@ def _run(
             layout.field_max.astype(np.uint64),
             req_mask,
             zero_mask,
+            always,
+            trig_mask,
+            trig_ptr,
+            trig_tr,
             need_ptr,
             need_place,
             need_val,
