@@ -29,7 +29,7 @@ def _format_of(path: Path, role: str) -> str:
 
 
 def _read(
-    path: Path, fmt: str, closure_checks: bool
+    path: Path, fmt: str, closure_checks: bool, net_id: str | None
 ) -> tuple[Net, tuple[str, str] | None, list[Diagnostic]]:
     """The net, the PNML dialect read as (key, readable name) or None, and the warnings."""
     if fmt == "yaml":
@@ -38,7 +38,7 @@ def _read(
         return load_net_yaml(path, closure_checks=closure_checks), None, []
     from smartloc.net.pnml import read_pnml
 
-    doc = read_pnml(path, closure_checks=closure_checks)
+    doc = read_pnml(path, closure_checks=closure_checks, net_id=net_id)
     net = doc.net if doc.net.name else doc.net.model_copy(update={"name": path.stem})
     return net, (doc.dialect, doc.dialect_name), list(doc.warnings)
 
@@ -87,9 +87,18 @@ def _write(target: Path, text: str) -> None:
     " or PIPE's dialect (a P/T view for the PIPE editor; events, actions and properties are"
     " dropped and listed).",
 )
+@click.option(
+    "--net-id", default=None, help="Which <net> to read from a PNML file holding several."
+)
 @format_option
 def convert(
-    source: Path, target: Path, force: bool, plain_pt: bool, write_dialect: str, fmt: str
+    source: Path,
+    target: Path,
+    force: bool,
+    plain_pt: bool,
+    write_dialect: str,
+    net_id: str | None,
+    fmt: str,
 ) -> None:
     """Convert a net file between YAML and PNML, chosen by the file suffixes.
 
@@ -107,7 +116,7 @@ def convert(
     source_fmt = _format_of(source, "input")
     target_fmt = _format_of(target, "output")
     if write_dialect == "pipe" and target_fmt != "pnml":
-        raise OutputFileError("--dialect pipe needs a PNML target (*.pnml or *.xml)")
+        raise click.UsageError("--dialect pipe needs a PNML target (*.pnml or *.xml)")
     if target.exists() and not force:
         raise OutputFileError(
             f"{target} exists; not overwritten (nothing was written). Use --force to replace"
@@ -115,7 +124,9 @@ def convert(
         )
     if target.exists() and target.is_dir():
         raise OutputFileError(f"{target} is a folder; give a file name")
-    net, dialect, warnings = _read(source, source_fmt, not plain_pt)
+    if net_id is not None and source_fmt != "pnml":
+        raise click.UsageError("--net-id applies to PNML input only")
+    net, dialect, warnings = _read(source, source_fmt, not plain_pt, net_id)
     text = _render(net, target_fmt, write_dialect)
     losses: list[str] = []
     if write_dialect == "pipe":

@@ -87,6 +87,23 @@ def test_bad_input_is_reported_without_traceback(tmp_path: Path) -> None:
     assert not target.exists()
 
 
+def test_net_id_picks_one_net_of_several(tmp_path: Path) -> None:
+    source = tmp_path / "two.pnml"
+    ptnet = "http://www.pnml.org/version-2009/grammar/ptnet"
+    source.write_text(
+        f'<pnml><net id="a" type="{ptnet}"><place id="p"/></net>'
+        f'<net id="b" type="{ptnet}"><place id="q"/></net></pnml>',
+        encoding="utf-8",
+    )
+    code, _, err = _run(str(source), str(tmp_path / "x.yaml"))
+    assert code == 2 and "holds 2 nets (a, b)" in err
+    code, out, _ = _run(str(source), str(tmp_path / "b.yaml"), "--net-id", "b")
+    assert code == 0, out
+    assert load_net_yaml(tmp_path / "b.yaml").place_ids == ("q",)
+    code, _, err = _run(str(SHIPPED), str(tmp_path / "y.pnml"), "--net-id", "b")
+    assert code == 2 and "--net-id applies to PNML input only" in err
+
+
 def test_unknown_suffix_and_missing_file(tmp_path: Path) -> None:
     code, _, err = _run(str(SHIPPED), str(tmp_path / "out.txt"))
     assert code == 2 and "suffix '.txt'" in err

@@ -247,6 +247,11 @@ def test_parallel_arcs_are_summed_with_a_warning() -> None:
     assert any("parallel" in w.message and w.element == "b" for w in doc.warnings)
 
 
+def test_the_2004_pnml_framework_type_is_a_pt_net() -> None:
+    data = _doc(SIMPLE, net_type="http://www.informatik.hu-berlin.de/top/pntd/ptNetb")
+    assert parse_pnml(data, "old.pnml").dialect == "pnml-ptnet"
+
+
 def test_wrong_root_type_and_number_of_nets() -> None:
     assert _messages(_error(b"<petrinet/>")) == ["the root element is <petrinet>, not <pnml>"]
     assert _messages(_error(b"<pnml/>")) == ["the <pnml> element holds no <net>"]

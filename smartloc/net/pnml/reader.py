@@ -180,7 +180,8 @@ class _Reader:
             raise self.fail()
         if net_type in _DIALECT_BY_TYPE:
             return _DIALECT_BY_TYPE[net_type]
-        if net_type.rstrip("/").rsplit("/", 1)[-1] == "ptnet":
+        # The 2009 grammar's .../ptnet, and the 2004 PNML Framework's .../pntd/ptNetb.
+        if net_type.rstrip("/").rsplit("/", 1)[-1].lower() in ("ptnet", "ptnetb"):
             return "pnml-ptnet"
         self.error(
             net,
