@@ -178,3 +178,20 @@ def test_unknown_names_in_direct_api_use() -> None:
         checker.holds(parse_formula("EX[zz] p"))
     with pytest.raises(UnknownNameError, match="did you mean 'tau'"):
         checker.holds(parse_formula("fireable(tauu)"))
+
+
+def test_eg_lasso_is_short() -> None:
+    # 0 -> 1 -> 2 -> 3 -> 1 is a long loop found first in edge order; 0 -> 4 -> 4 is shorter.
+    space = kripke(["p"] * 5, [(0, 1), (1, 2), (2, 3), (3, 1), (0, 4), (4, 4)])
+    ex = Checker(space).explain(parse_formula("EG p"))
+    assert ex.holds
+    assert ex.path.states == (0, 4, 4) and ex.path.loop_start == 1
+    assert_valid_path(space, ex.path)
+
+
+def test_lasso_with_a_cycle_of_two() -> None:
+    space = kripke(["", "", "", "q"], [(0, 1), (1, 2), (2, 1), (0, 3), (3, 3)])
+    ex = Checker(space).explain(parse_formula("AF q"))
+    assert not ex.holds
+    assert ex.path.states == (0, 1, 2, 1) and ex.path.loop_start == 1
+    assert_valid_path(space, ex.path)

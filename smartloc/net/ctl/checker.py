@@ -406,14 +406,24 @@ class Checker:
 
     # ------------------------------------------------------------------ paths
     def _shortest(
-        self, start: int, allowed: BoolArray, target: BoolArray, mask: BoolArray | None = None
+        self,
+        start: int,
+        allowed: BoolArray,
+        target: BoolArray,
+        mask: BoolArray | None = None,
+        *,
+        nonempty: bool = False,
     ) -> Path | None:
-        """Shortest path from ``start`` through ``allowed`` states into a ``target`` state."""
-        if target[start]:
+        """Shortest path from ``start`` through ``allowed`` states into a ``target`` state.
+
+        With ``nonempty`` the path has at least one edge (a shortest cycle when ``target``
+        is ``start`` alone).
+        """
+        if target[start] and not nonempty:
             return Path((start,))
         parent = np.full(self.n, -1, dtype=np.int64)
         seen = np.zeros(self.n, dtype=bool)
-        seen[start] = True
+        seen[start] = not nonempty
         frontier = np.array([start], dtype=np.int64)
         while frontier.size:
             edges = self._succ_edges(frontier)
@@ -427,7 +437,12 @@ class Checker:
             seen[uniq] = True
             hits = uniq[target[uniq]]
             if hits.size:
-                return self._backtrack(start, int(hits[0]), parent)
+                end = int(hits[0])
+                if end == start:  # a cycle: the last edge closes it
+                    last = int(parent[start])
+                    head = self._backtrack(start, int(self._src[last]), parent)
+                    return Path((*head.states, start), (*head.edges, last))
+                return self._backtrack(start, end, parent)
             frontier = uniq[allowed[uniq]]
         return None
 
@@ -440,25 +455,43 @@ class Checker:
         return Path(tuple(reversed(states)), tuple(reversed(edges)))
 
     def _lasso(self, start: int, inside: BoolArray) -> Path:
-        """Walk inside ``inside`` (where every non-deadlock state has a successor inside)."""
-        states: list[int] = [start]
-        edges: list[int] = []
-        index = {start: 0}
-        while True:
-            u = states[-1]
-            out = self._succ_edges(np.array([u], dtype=np.int64))
-            if out.size == 0:
-                return Path(tuple(states), tuple(edges))
-            good = out[inside[self._dst[out]]]
-            if good.size == 0:  # pragma: no cover - fixpoint invariant
-                return Path(tuple(states), tuple(edges))
-            e = int(good[0])
-            v = int(self._dst[e])
-            edges.append(e)
-            states.append(v)
-            if v in index:
-                return Path(tuple(states), tuple(edges), index[v])
-            index[v] = len(states) - 1
+        """A short lasso that stays inside ``inside``.
+
+        ``inside`` must be closed under "has a successor inside, or is a deadlock" (true of
+        the ``EG`` fixpoints). The lasso is the shortest stem to a state on a cycle of
+        ``inside`` (or to a deadlock), then the shortest cycle back to that state.
+        """
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        keep = inside[self._src] & inside[self._dst]
+        src, dst = self._src[keep], self._dst[keep]
+        adj = csr_matrix((np.ones(src.size, dtype=np.int8), (src, dst)), shape=(self.n, self.n))
+        _, labels = connected_components(adj, directed=True, connection="strong")
+        sizes = np.bincount(labels)
+        cyclic = inside & (sizes[labels] > 1)
+        looping = np.zeros(self.n, dtype=bool)
+        looping[src[src == dst]] = True
+        cyclic |= looping
+        dead_ends = inside & ~self.has_succ
+        stem = self._shortest(start, inside, cyclic | dead_ends)
+        if stem is None:  # pragma: no cover - the fixpoint guarantees an end
+            return Path((start,))
+        # Among the nearest ends prefer a self-loop or a deadlock (the lasso closes at once).
+        quick_ends = looping | dead_ends
+        quick = self._shortest(start, inside, quick_ends) if quick_ends.any() else None
+        if quick is not None and len(quick.states) == len(stem.states):
+            stem = quick
+        last = stem.states[-1]
+        if not cyclic[last]:
+            return stem  # ends in a deadlock
+        component = inside & (labels == labels[last])
+        target = np.zeros(self.n, dtype=bool)
+        target[last] = True
+        loop = self._shortest(last, component, target, nonempty=True)
+        if loop is None:  # pragma: no cover - last lies on a cycle
+            return stem
+        return stem.then(Path(loop.states, loop.edges, 0))
 
     def _witness(self, s: int, f: Formula, positive: bool, notes: list[str]) -> Path:
         """A path from ``s`` showing ``f`` holds (``positive``) or fails there."""
