@@ -22,7 +22,8 @@ Algorithms (all linear in states + edges, each round vectorised over a whole fro
 
 Counterexamples and witnesses (:meth:`Checker.explain`) are shortest paths found by forward
 breadth-first search for ``EF``/``AG``/``EU``/``AU`` and ``EX``/``AX``; for ``EG`` (and the
-``EG`` half of a failed ``AF``/``AU``) a lasso: a path that ends in a loop or a deadlock.
+``EG`` half of a failed ``AF``/``AU``) a lasso: the shortest stem to a state on a cycle of
+the set (or a deadlock), then the shortest cycle back to it.
 """
 
 from __future__ import annotations
