@@ -11,6 +11,8 @@ kernels are compiled with ``parallel=False``.
 from __future__ import annotations
 
 import math
+import time
+from collections.abc import Callable
 from functools import partial
 from pathlib import Path
 from typing import Any
@@ -20,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
 
-from smartloc.bench._timing import measure, result_envelope
+from smartloc.bench._timing import TimingStats, measure, result_envelope, stats_from_samples
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
 from smartloc.maps.grid import OccupancyGrid
@@ -65,6 +67,18 @@ def _load(path: Path, resolution: float) -> OccupancyGrid:
     from smartloc.maps.formats import load_map
 
     return load_map(path, resolution=resolution)
+
+
+def _measure_cpu(func: Callable[[], object], *, repeat: int, number: int) -> TimingStats:
+    """Like :func:`measure`, in CPU time of this thread (the kernels run in it, one core)."""
+    func()
+    samples = []
+    for _ in range(repeat):
+        t0 = time.thread_time_ns()
+        for _ in range(number):
+            func()
+        samples.append((time.thread_time_ns() - t0) * 1e-9 / number)
+    return stats_from_samples(samples, number=number)
 
 
 def _query_sets(
@@ -121,9 +135,12 @@ def run_raycast_bench(map_path: Path, options: RaycastBenchOptions) -> dict[str,
         make_raycaster(tiny, warm).ranges([[0.5, 1.5, 0.0]], angles, 2.0)
     order: tuple[Method, ...] = ("exact", "edt", "lut")
     for method in order:
+        cpu0 = time.thread_time()
         caster = make_raycaster(grid, method, rc_opts)
+        build_cpu = time.thread_time() - cpu0
         entry: dict[str, Any] = {
             "build_s": round(caster.build_seconds, 3),
+            "build_cpu_s": round(build_cpu, 3),
             "memory_mb": round(caster.memory_bytes / 2**20, 2),
         }
         if isinstance(caster, LutRayCaster):
@@ -133,17 +150,16 @@ def run_raycast_bench(map_path: Path, options: RaycastBenchOptions) -> dict[str,
         for name, poses in sets.items():
             n_queries = poses.shape[0] * angles.shape[0]
             number = max(1, int(2e6 // n_queries)) if method == "lut" else 1
-            stats = measure(
-                partial(caster.ranges, poses, angles, options.max_range),
-                repeat=options.repeat,
-                number=number,
-            )
+            call = partial(caster.ranges, poses, angles, options.max_range)
+            wall = measure(call, repeat=options.repeat, number=number)
+            cpu = _measure_cpu(call, repeat=options.repeat, number=number)
             entry[name] = {
                 "queries": n_queries,
-                "median_s": round(stats.median_us * 1e-6, 6),
-                "queries_per_s": round(n_queries / (stats.median_us * 1e-6)),
-                "best_queries_per_s": round(n_queries / (stats.min_us * 1e-6)),
-                "timing_us": stats.to_dict(),
+                "queries_per_cpu_s": round(n_queries / (cpu.median_us * 1e-6)),
+                "queries_per_s": round(n_queries / (wall.median_us * 1e-6)),
+                "best_queries_per_s": round(n_queries / (wall.min_us * 1e-6)),
+                "timing_us": wall.to_dict(),
+                "cpu_timing_us": cpu.to_dict(),
             }
         got = caster.ranges(sets["uniform"], angles, options.max_range)
         if method == "exact":
@@ -162,11 +178,11 @@ def run_raycast_bench(map_path: Path, options: RaycastBenchOptions) -> dict[str,
     lut = methods["lut"]
     bars = {
         "lut_particle_qps_min": BAR_PARTICLE_QPS,
-        "lut_particle_ok": lut["particle"]["queries_per_s"] >= BAR_PARTICLE_QPS,
+        "lut_particle_ok": lut["particle"]["queries_per_cpu_s"] >= BAR_PARTICLE_QPS,
         "lut_uniform_qps_min": BAR_UNIFORM_QPS,
-        "lut_uniform_ok": lut["uniform"]["queries_per_s"] >= BAR_UNIFORM_QPS,
+        "lut_uniform_ok": lut["uniform"]["queries_per_cpu_s"] >= BAR_UNIFORM_QPS,
         "lut_build_s_max": BAR_BUILD_S,
-        "lut_build_ok": lut["build_s"] <= BAR_BUILD_S,
+        "lut_build_ok": lut["build_cpu_s"] <= BAR_BUILD_S,
         "lut_median_error_ok": lut["error_vs_exact_cells"]["median"] <= 1.0,
     }
     params = options.model_dump()
@@ -185,7 +201,9 @@ def run_raycast_bench(map_path: Path, options: RaycastBenchOptions) -> dict[str,
         params=params,
         notes=[
             "single thread: numba kernels with parallel=False",
-            "queries_per_s = rays per second from the median sample",
+            "queries_per_cpu_s = rays per second of the thread's CPU time (median sample): the "
+            "one-core throughput, what the bars judge; queries_per_s = the same by wall clock, "
+            "lower when the machine is loaded (see machine.load_average)",
             "particle: poses within cloud_radius of one free point, headings N(h0, 10 deg); "
             "uniform: poses uniform over the free cells, any heading",
             "RangeLibc's best single-thread CPU figure: 4.85 M queries/s (lookup table, "
@@ -281,7 +299,14 @@ def _print_table(result: dict[str, Any]) -> None:
         title=f"ray casting on {p['map']} ({p['map_cells'][1]}x{p['map_cells'][0]} cells, "
         f"{p['free_cells']} free), {p['beams']} beams, one thread"
     )
-    for col in ("method", "particle M/s", "uniform M/s", "build s", "memory MiB", "error"):
+    for col in (
+        "method",
+        "particle M/s cpu (wall)",
+        "uniform M/s cpu (wall)",
+        "build s cpu (wall)",
+        "memory MiB",
+        "error vs exact",
+    ):
         table.add_column(col, justify="left" if col == "method" else "right")
     for name, m in result["results"]["methods"].items():
         err = m.get("error_vs_exact_cells")
@@ -289,9 +314,11 @@ def _print_table(result: dict[str, Any]) -> None:
         label = name + (f" ({m['theta_bins']} bins)" if "theta_bins" in m else "")
         table.add_row(
             label,
-            f"{m['particle']['queries_per_s'] / 1e6:.1f}",
-            f"{m['uniform']['queries_per_s'] / 1e6:.1f}",
-            f"{m['build_s']:.2f}",
+            f"{m['particle']['queries_per_cpu_s'] / 1e6:.1f} "
+            f"({m['particle']['queries_per_s'] / 1e6:.1f})",
+            f"{m['uniform']['queries_per_cpu_s'] / 1e6:.1f} "
+            f"({m['uniform']['queries_per_s'] / 1e6:.1f})",
+            f"{m['build_cpu_s']:.2f} ({m['build_s']:.2f})",
             f"{m['memory_mb']:.1f}",
             err_text,
         )
