@@ -36,6 +36,7 @@ __all__ = [
     "ClosedLoopSource",
     "Frame",
     "InputSource",
+    "MapSource",
     "MotionCommand",
     "MotionMode",
     "RecordedSource",
@@ -124,6 +125,19 @@ class ClosedLoopSource(InputSource, Protocol):
 
     def command(self, command: MotionCommand) -> None:
         """Apply ``command`` from the next frame on."""
+        ...
+
+
+@runtime_checkable
+class MapSource(Protocol):
+    """A source that knows the static map of its world (a simulator, a robot with a map server).
+
+    When the robot config names no ``map``, the runtime asks the source for it, so localizers
+    get the map of the simulated world without a map file.
+    """
+
+    def world_map(self) -> Any:
+        """The static map (a :class:`smartloc.maps.grid.OccupancyGrid`), or ``None``."""
         ...
 
 

@@ -41,7 +41,7 @@ def run(config: Path, steps: int | None, seed: int | None, out_dir: Path | None,
       smartloc run configs/intel_hough.yaml --steps 100 --seed 3 --format json
     """
     from smartloc.registry import build_registry
-    from smartloc.runtime import Runtime, RunWriter, load_config, load_world_map, open_source
+    from smartloc.runtime import RunWriter, load_config, prepare_run
 
     registry = build_registry()
     loaded = load_config(config, registry)
@@ -49,8 +49,7 @@ def run(config: Path, steps: int | None, seed: int | None, out_dir: Path | None,
     for warning in loaded.warnings:
         if fmt == "text":
             err.print(f"[yellow]warning:[/] {warning}", markup=True)
-    runtime = Runtime(loaded, registry, world_map=load_world_map(loaded), seed=seed)
-    source = open_source(loaded, runtime)
+    runtime, source = prepare_run(loaded, registry, seed=seed)
     writer = RunWriter(out_dir / "run.jsonl") if out_dir is not None else None
     events: Counter[str] = Counter()
     sources: Counter[str] = Counter()

@@ -18,7 +18,7 @@ from smartloc.runtime.conform import ConformanceReport, Deviation, conform_run
 from smartloc.runtime.cycle import RunResult, Runtime, RuntimeControl
 from smartloc.runtime.faults import LOCALIZER_FAULT, MONITOR_FAULT, Fault
 from smartloc.runtime.record import CycleRecord, RunHeader, RunWriter, read_run
-from smartloc.runtime.setup import load_world_map, open_source
+from smartloc.runtime.setup import load_world_map, open_source, prepare_run
 
 __all__ = [
     "LOCALIZER_FAULT",
@@ -38,6 +38,7 @@ __all__ = [
     "load_config",
     "load_world_map",
     "open_source",
+    "prepare_run",
     "read_run",
     "resolve_config",
 ]

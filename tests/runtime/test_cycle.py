@@ -159,3 +159,53 @@ def test_steps_limits_the_run(config_factory: Any) -> None:
     loaded = load_config(path, registry)
     runtime = Runtime(loaded, registry)
     assert runtime.run(open_source(loaded, runtime), steps=3).cycles == 3
+
+
+class _MappedRobot(_Robot):
+    """A closed-loop source that also knows its world's map (as a simulator does)."""
+
+    def __init__(self, frames: list[Frame], grid: Any) -> None:
+        super().__init__(frames)
+        self.grid = grid
+
+    def world_map(self) -> Any:
+        return self.grid
+
+
+def test_the_map_comes_from_the_source_when_the_config_names_none(
+    config_factory: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from smartloc.maps.grid import OccupancyGrid
+    from smartloc.maps.raycast import make_raycaster
+    from smartloc.runtime import prepare_run
+    from smartloc.runtime import setup as setup_module
+
+    occ = np.zeros((60, 60), dtype=bool)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = True
+    grid = OccupancyGrid.from_masks(occ, 0.1)
+    pose = Pose2D(3.0, 3.0, 0.0)
+    angles = np.linspace(-math.pi / 2, math.pi / 2, 61)
+    ranges = np.asarray(make_raycaster(grid, "exact").ranges(np.array([pose]), angles, 10.0)[0])
+    from smartloc.io.records import LaserScan
+
+    scan = LaserScan(0.0, ranges.astype(np.float64), -math.pi / 2, math.pi / 60, 10.0)
+    robot = _MappedRobot([Frame(float(i), Pose2D(0, 0, 0), scan) for i in range(3)], grid)
+    path = config_factory(
+        [{"figures": {}}] * 3,
+        localizers=[
+            {
+                "plugin": "dead_reckoning",
+                "options": {"initial_pose": [3.0, 3.0, 0.0], "initial_sigma": [0.01, 0.01, 0.01]},
+            }
+        ],
+        extra={"pose_sources": {"localizer": "dead_reckoning"}},
+    )
+    monkeypatch.setattr(setup_module, "_build_source", lambda loaded, rng, world_map: robot)
+    registry = build_registry()
+    runtime, source = prepare_run(load_config(path, registry), registry)
+    assert source is robot and runtime.world_map is grid
+    records = runtime.run(source, keep_records=True).records
+    # smart_monitors ray-casts in the source's map: every beam agrees at the true pose.
+    assert records[0].figures["reliability"] == pytest.approx(1.0)
+    # dead reckoning has no samples, so v(s) is unknown and success is never claimed
+    assert records[0].events[0] == "NotLocSucc"
