@@ -321,6 +321,7 @@ def test_jarp_dialect_keeps_names_as_labels() -> None:
     doc = read_pnml(path)
     assert doc.dialect == "jarp"
     net = doc.net
+    assert net.name == "sensing_jarp"  # Jarp's default net name "P/T net" names nothing
     assert net.place("p1").label == "init" and net.place("p1").tokens == 1
     assert net.place("p8").label == ""  # Jarp wrote a single space
     labels = {t.label for t in net.transitions}

@@ -375,9 +375,11 @@ def _located(
     )
 
 
-def _net_name(net: XmlNode) -> str:
-    # The net's <name> is its label; the id stays an id (PIPE's "Net-One" names nothing).
-    return label_text(net)
+def _net_name(net: XmlNode, dialect: Dialect) -> str:
+    # The net's <name> is its label; the id stays an id (PIPE's "Net-One" names nothing), and
+    # Jarp's default name "P/T net" names nothing either: such nets take the file's name.
+    name = label_text(net)
+    return "" if dialect == "jarp" and name == "P/T net" else name
 
 
 def parse_pnml(
@@ -501,7 +503,7 @@ def parse_pnml(
     try:
         net = Net(
             format=1,
-            name=_net_name(net_xml),
+            name=_net_name(net_xml, dialect),
             description=net_ext.description,
             places=tuple(places),
             transitions=tuple(transitions),
