@@ -5,12 +5,15 @@ module, so every user sees the same kind of message::
 
     nets/x.yaml:12:7: transitions[2].tokens: expected an integer, got 'two' (hint: ...)
 
-How it works: the document is *composed* with PyYAML's ``SafeLoader`` (never the full loader),
-the node tree is walked once to record where every key and every value starts, and duplicate
-mapping keys are reported (PyYAML silently keeps the last one). The same node tree is then
-constructed into plain Python values. :func:`load_model` validates those values with a pydantic
-model and turns each pydantic error into a :class:`~smartloc.errors.Diagnostic` with the file,
-line, column, key path, a plain-words message and a hint (a did-you-mean for unknown keys).
+How it works: the document is *composed* with PyYAML's safe loader (libyaml's ``CSafeLoader``
+when PyYAML has it, about ten times faster, else ``SafeLoader``; never the full loader; a
+document libyaml refuses is parsed again with ``SafeLoader`` so syntax messages do not depend
+on libyaml), the node tree is walked once to record where every key and every value starts,
+and duplicate mapping keys are reported (PyYAML silently keeps the last one). The same node
+tree is then constructed into plain Python values. :func:`load_model` validates those values
+with a pydantic model and turns each pydantic error into a
+:class:`~smartloc.errors.Diagnostic` with the file, line, column, key path, a plain-words
+message and a hint (a did-you-mean for unknown keys).
 
 Callers add their own semantic checks through the ``checks`` hook of :func:`load_model`: a
 function that receives the validated instance and returns diagnostics with key paths only;
@@ -282,6 +285,31 @@ class _Walker:
                 self.walk(value_node, (*path, key))
 
 
+#: libyaml's safe loader (same safe constructor, about 10x faster) when PyYAML was built with
+#: it; ``None`` otherwise. Never the full or unsafe loaders.
+_FAST_LOADER: type[yaml.SafeLoader] | None = getattr(yaml, "CSafeLoader", None)
+
+
+def _compose(
+    text: str, name: str | None, loader_cls: type[yaml.SafeLoader]
+) -> tuple[yaml.Node, _Walker, Any] | None:
+    """Compose, walk and construct the single document (``None`` when there is none).
+
+    Raises:
+        yaml.YAMLError: The text is not valid YAML for this loader.
+    """
+    loader = loader_cls(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        walker = _Walker(loader, name)
+        walker.walk(node, ())
+        return node, walker, loader.construct_document(node)
+    finally:
+        loader.dispose()
+
+
 def load_yaml(
     source: str | Path,
     *,
@@ -310,21 +338,20 @@ def load_yaml(
             repeats a key in a mapping. All duplicate keys are reported together.
     """
     text, name = _read_source(source, filename, error_cls)
-    loader = yaml.SafeLoader(text)
     try:
+        composed = _compose(text, name, _FAST_LOADER or yaml.SafeLoader)
+    except yaml.YAMLError:
+        # Parse again with the pure-Python loader: its messages are the ones documented and
+        # tested, whether or not libyaml is installed (and it may accept what libyaml refuses).
         try:
-            node = loader.get_single_node()
-            if node is None:
-                raise error_cls.single(
-                    "the file is empty", file=name, line=1, column=1, hint=top_level_hint
-                )
-            walker = _Walker(loader, name)
-            walker.walk(node, ())
-            data = loader.construct_document(node)
+            composed = _compose(text, name, yaml.SafeLoader)
         except yaml.YAMLError as exc:
             raise error_cls([_syntax_diagnostic(exc, name)]) from None
-    finally:
-        loader.dispose()
+    if composed is None:
+        raise error_cls.single(
+            "the file is empty", file=name, line=1, column=1, hint=top_level_hint
+        )
+    node, walker, data = composed
     if walker.problems and not defer_duplicates:
         raise error_cls(walker.problems)
     if data is None:

@@ -180,3 +180,26 @@ def test_deferred_duplicates_keep_the_last_value() -> None:
     doc = load_yaml("a: 1\na: 2\n", defer_duplicates=True)
     assert doc.data == {"a": 2}
     assert [d.line for d in doc.duplicates] == [2]
+
+
+REPO = Path(__file__).resolve().parent.parent
+YAML_FILES = sorted([*REPO.glob("tests/net/golden/*.yaml"), *REPO.glob("nets/**/*.yaml")], key=str)
+
+
+def _load_or_messages(path: Path) -> object:
+    try:
+        doc = load_yaml(path, filename=path.name, defer_duplicates=True)
+    except ConfigError as exc:
+        return [d.format() for d in exc.diagnostics]
+    return (doc.data, dict(doc.values), dict(doc.keys), [d.format() for d in doc.duplicates])
+
+
+@pytest.mark.parametrize("path", YAML_FILES, ids=lambda p: p.name)
+def test_libyaml_and_pure_loader_agree(path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import smartloc.yamlfile as yamlfile
+
+    if yamlfile._FAST_LOADER is None:
+        pytest.skip("PyYAML without libyaml: only the pure loader is used")
+    fast = _load_or_messages(path)
+    monkeypatch.setattr(yamlfile, "_FAST_LOADER", None)
+    assert _load_or_messages(path) == fast
