@@ -281,8 +281,10 @@ def test_semantic_checks_are_located_at_the_element() -> None:
 def test_closure_checks_can_be_turned_off_for_plain_nets() -> None:
     body = """<page id="g"><place id="p"/><transition id="source"/>
       <arc id="a" source="source" target="p"/></page>"""
-    (diag,) = _error(_doc(body)).diagnostics
+    err = _error(_doc(body))
+    (diag,) = err.diagnostics
     assert "always enabled" in diag.message and diag.element == "source" and diag.line == 4
+    assert "--plain-pt" in err.summary
     net = parse_pnml(_doc(body), "t", closure_checks=False).net
     assert net.transition("source").outputs == {"p": 1}
 

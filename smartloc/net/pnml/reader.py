@@ -131,10 +131,11 @@ class _Reader:
             element=element,
         )
 
-    def fail(self) -> NetFileError:
+    def fail(self, note: str = "") -> NetFileError:
         n = len(self.errors)
         return NetFileError(
-            self.errors, f"{self.filename}: {n} problem{'s' if n != 1 else ''} in the PNML net"
+            self.errors,
+            f"{self.filename}: {n} problem{'s' if n != 1 else ''} in the PNML net{note}",
         )
 
     # ----------------------------------------------------------------- top level
@@ -519,7 +520,13 @@ def parse_pnml(
             reader.errors.extend(
                 _located(d, net, positions, arc_positions, net_xml, filename) for d in problems
             )
-            raise reader.fail()
+            note = ""
+            if closure_checks and not check_net(net, closure_checks=False):
+                note = (
+                    " (only the closure checks fail: if this is a plain P/T net from another"
+                    " tool, read it with closure_checks=False, CLI --plain-pt)"
+                )
+            raise reader.fail(note)
     return PnmlDocument(
         net=net,
         dialect=dialect,
