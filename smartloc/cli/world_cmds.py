@@ -184,3 +184,28 @@ def map_cmd(
         out_console().print(
             f"wrote {yaml_path} and {image} ({wd} × {h} cells of {grid.resolution:g} m)"
         )
+
+
+@world.command("schema")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    help="Write the schema to this file instead of standard output.",
+)
+def schema(output: Path | None) -> None:
+    """Print the JSON Schema of world files (point your editor's YAML plugin at it).
+
+    \b
+    Example:
+      smartloc world schema -o world.schema.json
+    """
+    import json
+
+    from smartloc.sim.world import world_schema
+
+    text = json.dumps(world_schema(), indent=2, sort_keys=True) + "\n"
+    if output is None:
+        click.echo(text, nl=False)
+    else:
+        output.write_text(text, encoding="utf-8")

@@ -68,13 +68,13 @@ def render_world(
                 ax.text(*cell.centroid, cell.id, ha="center", va="center", fontsize=7, color="0.2")
         for room in world.model.rooms:
             poly = np.asarray(room.polygon)
-            cx, cy = poly.mean(axis=0)
+            cx, top = float(poly[:, 0].mean()), float(poly[:, 1].max())
             ax.text(
                 cx,
-                cy,
+                top - 0.15,
                 room.id,
                 ha="center",
-                va="bottom",
+                va="top",
                 fontsize=6,
                 color="tab:blue",
                 style="italic",
@@ -133,10 +133,16 @@ def render_world(
         ax.set_ylim(ymin - 0.5, ymax + 0.5)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
-        ax.set_title(f"{world.name} ({len(world.cells)} subdivisions)", fontsize=9)
+        cells = f" ({len(world.cells)} convex subdivisions)" if world.cells else ""
+        ax.set_title(world.name + cells, fontsize=9)
         fig.tight_layout()
         path = Path(out)
-        fig.savefig(path, dpi=dpi, metadata={"Software": None} if path.suffix == ".png" else None)
+        fig.savefig(
+            path,
+            dpi=dpi,
+            bbox_inches="tight",
+            metadata={"Software": None} if path.suffix == ".png" else None,
+        )
     finally:
         plt.close(fig)
     return path

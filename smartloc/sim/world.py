@@ -56,6 +56,7 @@ __all__ = [
     "bundled_worlds_dir",
     "load_world",
     "world_checks",
+    "world_schema",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -496,6 +497,14 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
 
 
 # --------------------------------------------------------------------------- loading
+
+
+def world_schema() -> dict[str, object]:
+    """The JSON Schema of world files (committed as docs/world.schema.json, for editors)."""
+    schema = World.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "smartloc world file"
+    return schema
 
 
 def bundled_worlds_dir() -> Path:

@@ -79,3 +79,22 @@ def test_world_map_writes_a_ros_map_that_reads_back(tmp_path: Path) -> None:
     assert (grid.occupied == expected.occupied).all() and (grid.unknown == expected.unknown).all()
     again = CliRunner().invoke(main, ["world", "map", "office_floor", "-o", str(out)])
     assert again.exit_code == 2  # refuses to overwrite without --overwrite
+
+
+def test_committed_world_schema_is_current_and_validates_the_bundled_worlds(
+    repo_root: Path,
+) -> None:
+    import jsonschema
+    import yaml
+
+    r = CliRunner().invoke(main, ["world", "schema"])
+    assert r.exit_code == 0
+    committed = (repo_root / "docs" / "world.schema.json").read_text(encoding="utf-8")
+    assert r.output == committed, "run: smartloc world schema -o docs/world.schema.json"
+    schema = json.loads(committed)
+    from smartloc.sim.world import bundled_worlds_dir
+
+    for path in sorted(bundled_worlds_dir().glob("*.yaml")):
+        jsonschema.validate(yaml.safe_load(path.read_text(encoding="utf-8")), schema)
+    with __import__("pytest").raises(jsonschema.ValidationError):
+        jsonschema.validate({"name": "x", "walls": [{"kind": "spline"}], "robot": {}}, schema)
