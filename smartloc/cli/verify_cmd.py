@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import Any
 
@@ -181,15 +182,26 @@ def verify(
     behaviour = BehaviourOptions(cycles=cycles_from_patterns(cycles) if cycles else None)
     options = VerifyOptions(behaviour=behaviour, max_states=max_states, time_budget=time_budget)
     outcomes: list[NetOutcome] = []
+    status_console = err_console()
+    live = fmt == "text" and status_console.is_terminal
     for name in nets:
         path = _resolve(name)
         try:
-            report = verify_file(
-                path,
-                select=selected,
-                adhoc_graph="plain" if graph == "plain" else "behaviour",
-                options=options,
-            )
+            with contextlib.ExitStack() as stack:
+                progress = None
+                if live:
+                    status = stack.enter_context(status_console.status(f"verifying {path}"))
+
+                    def progress(text: str, status: Any = status, path: Path = path) -> None:
+                        status.update(f"verifying {path}: {text}")
+
+                report = verify_file(
+                    path,
+                    select=selected,
+                    adhoc_graph="plain" if graph == "plain" else "behaviour",
+                    options=options,
+                    progress=progress,
+                )
         except UserError as exc:
             outcomes.append(NetOutcome(str(path), error=exc))
             if fmt == "text":

@@ -295,16 +295,37 @@ def check_formula_names(
 
 
 # --------------------------------------------------------------------------- graphs
-def plain_state_space(cnet: CompiledNet, options: VerifyOptions) -> tuple[StateSpace, float]:
+def plain_state_space(
+    cnet: CompiledNet,
+    options: VerifyOptions,
+    progress: Callable[[str], None] | None = None,
+) -> tuple[StateSpace, float]:
     """The plain reachability graph as a :class:`StateSpace` (and the seconds it took).
+
+    Args:
+        cnet: The compiled net.
+        options: The state and time budgets.
+        progress: Called with a one-line status while the graph grows.
 
     Raises:
         UnboundedNetError: The net is unbounded (Karp-Miller).
     """
-    from smartloc.net.reachability import explore
+    from smartloc.net.reachability import ProgressInfo, explore
+
+    def report(info: ProgressInfo) -> None:
+        if progress is not None:
+            progress(
+                f"plain graph: {info.states:,} states, {info.edges:,} edges,"
+                f" frontier {info.frontier:,}, {info.rate:,.0f} states/s"
+            )
 
     t0 = time.perf_counter()
-    rg = explore(cnet, max_states=options.max_states, time_budget=options.time_budget)
+    rg = explore(
+        cnet,
+        max_states=options.max_states,
+        time_budget=options.time_budget,
+        progress=report if progress is not None else None,
+    )
     labels = tuple(
         frozenset({t} | ({e} if e is not None else set()))
         for t, e in zip(cnet.transitions, cnet.events, strict=True)
@@ -456,6 +477,7 @@ def verify_net(
     properties: Sequence[Property] | None = None,
     options: VerifyOptions | None = None,
     locate: Callable[[int, Property], FormulaLocation] | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> NetReport:
     """Check properties of a net.
 
@@ -466,6 +488,7 @@ def verify_net(
         options: Limits and the behaviour-graph alphabet.
         locate: Where property ``i`` is written (for located errors); by default only the
             key path ``properties[i].formula`` is given.
+        progress: Called with a one-line status as the work proceeds (for a live display).
 
     Returns:
         One result per property (plus ``livelock_free`` when a livelock was found).
@@ -495,6 +518,8 @@ def verify_net(
         nonlocal behaviour
         if behaviour is None:
             t0 = time.perf_counter()
+            if progress is not None:
+                progress("building the behaviour graph")
             g = build_behaviour_graph(cnet, opts.behaviour)
             space = g.state_space()
             behaviour = (g, space, Checker(space))
@@ -508,7 +533,7 @@ def verify_net(
         nonlocal plain
         if plain is None:
             try:
-                space, seconds = plain_state_space(cnet, opts)
+                space, seconds = plain_state_space(cnet, opts, progress)
             except UserError as exc:
                 plain = exc
                 return plain
@@ -520,6 +545,8 @@ def verify_net(
         behaviour_graph()
     for item in prepared:
         prop, f = item.prop, item.formula
+        if progress is not None:
+            progress(f"checking {prop.name}")
         graph_obj: BehaviourGraph | None = None
         if prop.graph == "behaviour":
             graph_obj, space, checker = behaviour_graph()
@@ -671,6 +698,7 @@ def verify_file(
     select: Sequence[str] = (),
     adhoc_graph: GraphName = "behaviour",
     options: VerifyOptions | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> NetReport:
     """Load a net file (YAML or PNML) and check its properties.
 
@@ -681,6 +709,7 @@ def verify_file(
             to hold.
         adhoc_graph: Graph for ad-hoc formulas.
         options: Limits and the behaviour-graph alphabet.
+        progress: Called with a one-line status as the work proceeds.
 
     Returns:
         The report.
@@ -695,7 +724,7 @@ def verify_file(
     net = load_net(p)
     locate = _yaml_locator(p) if p.suffix.lower() in (".yaml", ".yml") else None
     if not select:
-        return verify_net(net, file=str(p), options=options, locate=locate)
+        return verify_net(net, file=str(p), options=options, locate=locate, progress=progress)
     by_name = {prop.name: prop for prop in net.properties}
     chosen: list[Property] = []
     adhoc: dict[int, Property] = {}
@@ -733,4 +762,11 @@ def verify_file(
             file=str(p), path=("properties", j, "formula"), source=f"property {prop.name!r}"
         )
 
-    return verify_net(net, file=str(p), properties=chosen, options=options, locate=locate_selected)
+    return verify_net(
+        net,
+        file=str(p),
+        properties=chosen,
+        options=options,
+        locate=locate_selected,
+        progress=progress,
+    )

@@ -361,3 +361,12 @@ def test_start_up_livelock_makes_everything_inconclusive() -> None:
     assert livelock.name == "livelock_free" and not livelock.passed
     assert livelock.trace[0].livelock == ("ab", "ba")
     assert not p.conclusive and not p.passed
+
+
+def test_progress_messages() -> None:
+    seen: list[str] = []
+    verify_file(
+        REPO / "nets" / "smart_localization.yaml", select=["safe", "P10"], progress=seen.append
+    )
+    assert "building the behaviour graph" in seen
+    assert "checking safe" in seen and "checking P10" in seen
