@@ -47,6 +47,7 @@ from smartloc.net.model import Net, Property
 
 __all__ = [
     "GraphName",
+    "GraphSummary",
     "NetReport",
     "PropertyResult",
     "TraceStep",
