@@ -370,3 +370,31 @@ def test_progress_messages() -> None:
     )
     assert "building the behaviour graph" in seen
     assert "checking safe" in seen and "checking P10" in seen
+
+
+def test_docstring_examples_run() -> None:
+    import doctest
+
+    import smartloc.net.behaviour_graph
+    import smartloc.net.ctl.checker
+    import smartloc.net.verify
+
+    for module in (smartloc.net.behaviour_graph, smartloc.net.ctl.checker, smartloc.net.verify):
+        failures, tried = doctest.testmod(module)
+        assert tried > 0 and failures == 0, module.__name__
+
+
+def test_docs_python_example_runs(tmp_path: Path) -> None:
+    import re
+    import subprocess
+    import sys
+
+    doc = (REPO / "docs" / "verification.md").read_text(encoding="utf-8")
+    (block,) = re.findall(r"```python\n(.*?)```", doc, flags=re.S)
+    script = tmp_path / "example.py"
+    script.write_text(block, encoding="utf-8")
+    done = subprocess.run(
+        [sys.executable, str(script)], cwd=REPO, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert "move_back_only_when_crowded True" in done.stdout
