@@ -81,13 +81,11 @@ def incidence_matrix(cnet: CompiledNet) -> IntArray:
     return out
 
 
-def _normalise_rows(rows: IntArray) -> IntArray:
-    if rows.shape[0] == 0:
-        return rows
-    g = np.gcd.reduce(np.abs(rows), axis=1)
-    g[g == 0] = 1
-    out: IntArray = rows // g[:, None]
-    return out
+@njit(cache=True)
+def _gcd(a: int, b: int) -> int:  # pragma: no cover - compiled
+    while b:
+        a, b = b, a % b
+    return a
 
 
 @njit(cache=True)
@@ -112,74 +110,156 @@ def _non_minimal(bitsets: np.ndarray, order: np.ndarray, size: np.ndarray) -> np
     return drop
 
 
-def _minimal_supports(rows: IntArray, n_cols: int) -> IntArray:
-    """Drop rows whose support (in the identity part) contains another row's support."""
-    if rows.shape[0] <= 1:
-        return rows
-    supp = rows[:, n_cols:] != 0
-    n_words = max(1, (supp.shape[1] + 63) // 64)
-    padded = np.zeros((supp.shape[0], n_words * 64), dtype=np.bool_)
-    padded[:, : supp.shape[1]] = supp
-    bits = np.packbits(padded.reshape(supp.shape[0], n_words, 64), axis=2, bitorder="little")
-    bitsets = np.ascontiguousarray(bits).view(np.uint64).reshape(supp.shape[0], n_words)
-    size = supp.sum(axis=1).astype(np.int64)
-    order = np.argsort(size, kind="stable").astype(np.int64)
-    out: IntArray = rows[~_non_minimal(bitsets, order, size)]
-    return out
+_OK, _TOO_MANY_PAIRS, _TOO_MANY_ROWS, _TOO_BIG = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def _farkas_kernel(
+    matrix: np.ndarray, max_rows: int, safe_magnitude: int
+) -> tuple[int, int, int, np.ndarray]:  # pragma: no cover - compiled
+    """Farkas / Martinez-Silva elimination on ``[A | I]``; see :func:`_farkas`.
+
+    Returns:
+        ``(status, eliminated columns, rows, identity part of the final tableau)``.
+    """
+    n, m = matrix.shape
+    width = m + n
+    tab = np.zeros((n, width), dtype=np.int64)
+    for i in range(n):
+        for j in range(m):
+            tab[i, j] = matrix[i, j]
+        tab[i, m + i] = 1
+    rows = n
+    remaining = np.ones(m, dtype=np.bool_)
+    n_words = (n + 63) // 64
+    eliminated = 0
+    while True:
+        best = -1
+        best_score = np.iinfo(np.int64).max
+        for j in range(m):
+            if not remaining[j]:
+                continue
+            p = 0
+            q = 0
+            for r in range(rows):
+                v = tab[r, j]
+                if v > 0:
+                    p += 1
+                elif v < 0:
+                    q += 1
+            if p + q == 0:
+                remaining[j] = False  # already zero everywhere
+                continue
+            score = p * q - p - q
+            if score < best_score:
+                best, best_score = j, score
+        if best < 0:
+            break
+        j = best
+        remaining[j] = False
+        eliminated += 1
+        pos = np.empty(rows, dtype=np.int64)
+        neg = np.empty(rows, dtype=np.int64)
+        n_pos = 0
+        n_neg = 0
+        for r in range(rows):
+            v = tab[r, j]
+            if v > 0:
+                pos[n_pos] = r
+                n_pos += 1
+            elif v < 0:
+                neg[n_neg] = r
+                n_neg += 1
+        n_keep = rows - n_pos - n_neg
+        n_new = n_pos * n_neg
+        if n_keep + n_new > 50 * max_rows:
+            return _TOO_MANY_PAIRS, eliminated, n_keep + n_new, tab[:0, m:]
+        out = np.empty((n_keep + n_new, width), dtype=np.int64)
+        k = 0
+        for r in range(rows):
+            if tab[r, j] == 0:
+                out[k] = tab[r]
+                k += 1
+        for ia in range(n_pos):
+            a = pos[ia]
+            for ib in range(n_neg):
+                b = neg[ib]
+                ca = tab[a, j]
+                cb = -tab[b, j]
+                g = 0
+                for c in range(width):
+                    v = cb * tab[a, c] + ca * tab[b, c]
+                    out[k, c] = v
+                    if v != 0:
+                        g = _gcd(g, abs(v))
+                if g > 1:
+                    for c in range(width):
+                        out[k, c] //= g
+                for c in range(width):
+                    if abs(out[k, c]) > safe_magnitude:
+                        return _TOO_BIG, eliminated, k, tab[:0, m:]
+                k += 1
+        if n_new > 0:
+            bitsets = np.zeros((k, n_words), dtype=np.uint64)
+            size = np.zeros(k, dtype=np.int64)
+            for r in range(k):
+                for i in range(n):
+                    if out[r, m + i] != 0:
+                        bitsets[r, i // 64] |= np.uint64(1) << np.uint64(i % 64)
+                        size[r] += 1
+            order = np.argsort(size, kind="mergesort")
+            drop = _non_minimal(bitsets, order, size)
+            kept = 0
+            for r in range(k):
+                if not drop[r]:
+                    if kept != r:
+                        out[kept] = out[r]
+                    kept += 1
+            k = kept
+        tab = out[:k]
+        rows = k
+        if rows > max_rows:
+            return _TOO_MANY_ROWS, eliminated, rows, tab[:0, m:]
+    return _OK, eliminated, rows, tab[:rows, m:].copy()
 
 
 def _farkas(matrix: IntArray, max_rows: int, what: str) -> IntArray:
-    """Minimal-support semi-positive solutions ``y`` of ``y^T A = 0`` (A is ``(n, m)``)."""
+    """Minimal-support semi-positive solutions ``y`` of ``y^T A = 0`` (A is ``(n, m)``).
+
+    Raises:
+        AnalysisLimitError: The tableau outgrew ``max_rows`` or its numbers grew too large.
+    """
     n, m = matrix.shape
     if n == 0:
         return np.zeros((0, 0), dtype=np.int64)
-    tableau: IntArray = np.hstack([matrix.astype(np.int64), np.eye(n, dtype=np.int64)])
-    remaining = list(range(m))
-    while remaining:
-        # Eliminate the column that creates the fewest new rows first (a standard heuristic).
-        col_block = tableau[:, remaining]
-        n_pos = (col_block > 0).sum(axis=0)
-        n_neg = (col_block < 0).sum(axis=0)
-        k = int(np.argmin(n_pos * n_neg - n_pos - n_neg))
-        j = remaining.pop(k)
-        column = tableau[:, j]
-        pos = np.flatnonzero(column > 0)
-        neg = np.flatnonzero(column < 0)
-        keep = tableau[column == 0]
-        if len(pos) and len(neg):
-            a = np.repeat(pos, len(neg))
-            b = np.tile(neg, len(pos))
-            if len(a) + len(keep) > 50 * max_rows:
-                raise AnalysisLimitError(
-                    f"{what}: the Farkas tableau would grow to {len(a) + len(keep)} rows"
-                    f" (limit {max_rows})",
-                    hint="the net has very many minimal invariants; raise the limit"
-                    " (--max-invariant-rows) or skip invariants (--no-invariants)",
-                )
-            new = (-column[b])[:, None] * tableau[a] + column[a][:, None] * tableau[b]
-            new = _normalise_rows(new)
-            combined = np.vstack([keep, new])
-        else:
-            combined = keep
-        tableau = _minimal_supports(combined, m)
-        if tableau.shape[0] > max_rows:
-            raise AnalysisLimitError(
-                f"{what}: more than {max_rows} candidate invariants after eliminating"
-                f" {m - len(remaining)} of {m} columns",
-                hint="raise the limit (--max-invariant-rows) or skip invariants (--no-invariants)",
-            )
-        if tableau.size and int(np.abs(tableau).max()) > _SAFE_MAGNITUDE:
-            raise AnalysisLimitError(
-                f"{what}: invariant coefficients exceed 2^40, integer overflow is near",
-                hint="skip invariants (--no-invariants) for this net",
-            )
-    result: IntArray = tableau[:, m:]
+    status, eliminated, rows, result = _farkas_kernel(
+        np.ascontiguousarray(matrix, dtype=np.int64), max_rows, _SAFE_MAGNITUDE
+    )
+    hint = "raise the limit (--max-invariant-rows) or skip invariants (--no-invariants)"
+    if status == _TOO_MANY_PAIRS:
+        raise AnalysisLimitError(
+            f"{what}: the Farkas tableau would grow to {rows} rows (limit {max_rows}) when"
+            f" eliminating column {eliminated} of {m}",
+            hint=hint,
+        )
+    if status == _TOO_MANY_ROWS:
+        raise AnalysisLimitError(
+            f"{what}: more than {max_rows} candidate invariants after eliminating"
+            f" {eliminated} of {m} columns",
+            hint=hint,
+        )
+    if status == _TOO_BIG:
+        raise AnalysisLimitError(
+            f"{what}: invariant coefficients exceed 2^40, integer overflow is near",
+            hint="skip invariants (--no-invariants) for this net",
+        )
+    out: IntArray = np.asarray(result, dtype=np.int64)
     # Deterministic order: by support, lexicographically on the element order.
-    if result.shape[0] > 1:
-        keys = [tuple(np.flatnonzero(r)) for r in result]
+    if out.shape[0] > 1:
+        keys = [tuple(np.flatnonzero(r)) for r in out]
         order = sorted(range(len(keys)), key=lambda i: keys[i])
-        result = result[order]
-    return result
+        out = out[order]
+    return out
 
 
 def p_invariants(cnet: CompiledNet, *, max_rows: int = DEFAULT_MAX_ROWS) -> tuple[Invariant, ...]:

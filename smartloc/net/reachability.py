@@ -349,15 +349,22 @@ def _csr(matrix: IntArray, keep: npt.NDArray[np.bool_]) -> tuple[IntArray, IntAr
     return ptr, cols.astype(np.int64), matrix[rows, cols].astype(np.int64)
 
 
+def _pack_columns(layout: PackedLayout, values: IntArray) -> U64Array:
+    """Pack ``(T, P)`` per-place values into ``(T, W)`` words, modulo 2**64.
+
+    Each value is shifted to its place's field and the fields of a word are added; negative
+    values wrap around (two's complement), which is what a packed delta needs.
+    """
+    shifted = values.astype(np.int64).astype(np.uint64) << layout.shift.astype(np.uint64)
+    out = np.zeros((values.shape[0], layout.n_words), dtype=np.uint64)
+    for w in range(layout.n_words):
+        out[:, w] = shifted[:, layout.word == w].sum(axis=1, dtype=np.uint64)
+    return out
+
+
 def _masks(layout: PackedLayout, select: npt.NDArray[np.bool_], field: IntArray) -> U64Array:
     """Per transition, the packed words with ``field[p]`` placed at every selected place."""
-    out = np.zeros((select.shape[0], layout.n_words), dtype=np.uint64)
-    for t in range(select.shape[0]):
-        words = [0] * layout.n_words
-        for p in np.flatnonzero(select[t]):
-            words[int(layout.word[p])] |= int(field[p]) << int(layout.shift[p])
-        out[t] = words
-    return out
+    return _pack_columns(layout, np.where(select, field[None, :], 0))
 
 
 def _triggers(
@@ -368,36 +375,25 @@ def _triggers(
     A transition that needs a token in a one-bit place is triggered by the first such place;
     the others are always candidates (see ``bfs_chunk``).
     """
-    n_tr = by_bit.shape[0]
     n_bits = layout.n_words * _WORD_BITS
-    trig_mask = np.zeros(layout.n_words, dtype=np.uint64)
-    by_global: list[list[int]] = [[] for _ in range(n_bits)]
-    always = []
-    for t in range(n_tr):
-        places = np.flatnonzero(by_bit[t])
-        if len(places) == 0:
-            always.append(t)
-            continue
-        p = int(places[0])
-        w, b = int(layout.word[p]), int(layout.shift[p])
-        trig_mask[w] |= np.uint64(1 << b)
-        by_global[w * _WORD_BITS + b].append(t)
+    has = by_bit.any(axis=1)
+    first = np.argmax(by_bit, axis=1)
+    triggered = np.flatnonzero(has)
+    places = first[triggered]
+    bit = layout.word[places] * _WORD_BITS + layout.shift[places]
+    order = np.argsort(bit, kind="stable")
     ptr = np.zeros(n_bits + 1, dtype=np.int64)
-    np.cumsum([len(x) for x in by_global], out=ptr[1:])
-    flat = np.array([t for x in by_global for t in x], dtype=np.int64)
-    return np.array(always, dtype=np.int64), trig_mask, ptr, flat
+    np.cumsum(np.bincount(bit, minlength=n_bits), out=ptr[1:])
+    trig_mask = np.zeros(layout.n_words, dtype=np.uint64)
+    for p in np.unique(places):
+        trig_mask[layout.word[p]] |= np.uint64(1) << np.uint64(layout.shift[p])
+    always = np.flatnonzero(~has).astype(np.int64)
+    return always, trig_mask, ptr, triggered[order].astype(np.int64)
 
 
 def _delta(cnet: CompiledNet, layout: PackedLayout) -> U64Array:
-    n_tr = cnet.n_transitions
-    out = np.zeros((n_tr, layout.n_words), dtype=np.uint64)
-    mod = 1 << _WORD_BITS
-    for t in range(n_tr):
-        words = [0] * layout.n_words
-        for p in np.flatnonzero(cnet.change[t]):
-            words[int(layout.word[p])] += int(cnet.change[t, p]) << int(layout.shift[p])
-        out[t] = [w % mod for w in words]
-    return out
+    """Per transition, the packed constant that firing adds to a row (modulo 2**64)."""
+    return _pack_columns(layout, cnet.change)
 
 
 @dataclass
