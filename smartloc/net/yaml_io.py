@@ -14,6 +14,7 @@ pointing at the JSON Schema, so editors autocomplete and check the file.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -204,12 +205,32 @@ def load_net_yaml(path: str | Path, *, closure_checks: bool = True) -> Net:
 # --------------------------------------------------------------------------- writing
 
 
+#: Text that is a plain scalar in block and flow context alike: starts with a letter or ``_``,
+#: no indicator characters (``: # , [ ] { }``), no trailing space.
+_PLAIN_WORDS = re.compile(r"[A-Za-z_](?:[A-Za-z0-9_.()/ -]*[A-Za-z0-9_.()/-])?")
+
+_RESOLVER = yaml.resolver.Resolver()
+
+
+def _reads_as_text(value: str) -> bool:
+    """Whether YAML reads ``value`` unquoted as text (not ``null``, ``yes``, ``true``, ...)."""
+    resolve: Any = _RESOLVER.resolve  # untyped in types-PyYAML
+    tag = resolve(yaml.ScalarNode, value, (True, False))
+    return bool(tag == "tag:yaml.org,2002:str")
+
+
 def _scalar(value: Any) -> str:
     """One scalar on one line, safe in block and flow context.
 
     Plain or single-quoted when PyYAML chooses so; double-quoted with escapes for text holding
     a line break (PyYAML's single-quoted style does not read back a NEL or LS character).
     """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, str) and _PLAIN_WORDS.fullmatch(value) and _reads_as_text(value):
+        return value  # fast path: ids and labels that need no quotes anywhere
     if isinstance(value, str) and any(c in value for c in _LINE_BREAKS):
         text = yaml.safe_dump(value, default_style='"', width=math.inf, allow_unicode=True)
         return text.rstrip("\n")

@@ -363,3 +363,19 @@ def test_mutated_files_give_net_or_located_errors(text: str) -> None:
             assert d.message
         return
     assert check_net(net) == []
+
+
+@pytest.mark.parametrize(
+    "word", ["yes", "No", "null", "True", "on", "OFF", "a b", "x-1", "P(1)", "1", "-", "a:b", "_"]
+)
+def test_dump_quotes_what_yaml_would_misread(word: str) -> None:
+    net = Net.model_validate(
+        {
+            "format": 1,
+            "name": word,
+            "places": [{"id": word.replace(" ", "_"), "label": word}, {"id": "Q", "label": word}],
+            "transitions": [{"id": "t", "event": "E", "in": [word.replace(" ", "_")]}],
+            "actions": {"Q": {"say": word, "samples": {word: word}}},
+        }
+    )
+    assert parse_net_yaml(dump_net_yaml(net)) == net
