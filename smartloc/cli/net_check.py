@@ -28,6 +28,7 @@ _PLAIN_PT_HELP = (
 def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str) -> None:
     """Check net files (YAML or PNML) and list every problem of every file.
 
+    A folder stands for the net files directly inside it (*.yaml, *.yml, *.pnml, *.xml).
     Each problem has the file, line and column, the key path, what is wrong and a hint.
     Property formulas are parsed and their names checked as ``smartloc verify`` does (not
     evaluated). Exit status 0 when all files are valid, 2 when any is not.
@@ -35,14 +36,29 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
     \b
     Examples:
       smartloc net check nets/smart_localization.yaml
-      smartloc net check nets/*.yaml model.pnml --format json
+      smartloc net check nets model.pnml --format json
     """
-    from smartloc.net.io import load_net
+    from smartloc.net.io import NET_SUFFIXES, load_net
 
+    expanded: list[Path] = []
+    for given in files:
+        if given.is_dir():
+            inside = sorted(p for p in given.iterdir() if p.suffix.lower() in NET_SUFFIXES)
+            expanded.extend(p for p in inside if p.is_file())
+            if not any(p.is_file() for p in inside):
+                expanded.append(given)  # reported as "no net files in this folder"
+        else:
+            expanded.append(given)
     results: list[dict[str, Any]] = []
     console = out_console()
-    for path in files:
+    for path in expanded:
         try:
+            if path.is_dir():
+                raise NetFileError.single(
+                    "no net files in this folder",
+                    file=str(path),
+                    hint="net files end in " + ", ".join(NET_SUFFIXES),
+                )
             net = load_net(path, closure_checks=not plain_pt)
             formula_problems = property_formula_problems(net, path)
             if formula_problems:
@@ -77,9 +93,9 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
             console.print(f"[bold green]✓[/] {path}: valid ({counts})", markup=True)
     if fmt == "json":
         emit_json({"files": results})
-    elif len(files) > 1:
+    elif len(expanded) != 1:
         bad = sum(not r["valid"] for r in results)
-        console.print(f"{len(files) - bad} of {len(files)} files valid", markup=False)
+        console.print(f"{len(expanded) - bad} of {len(expanded)} files valid", markup=False)
     if any(not r["valid"] for r in results):
         ctx.exit(EXIT_USER_ERROR)
 

@@ -163,7 +163,7 @@ def test_check_parses_property_formulas(tmp_path: Path) -> None:
         "transitions: [{id: t1, event: Go, in: [P1], out: [P2]}]\n"
         "properties:\n"
         '  - {name: a, formula: "AG (P1 -> P3)"}\n'
-        "  - {name: b, formula: \"EX[Gone] P2\"}\n"
+        '  - {name: b, formula: "EX[Gone] P2"}\n'
         "  - {name: c, formula: AG EF P1, graph: plain}\n"
     )
     code, out, _ = run("check", str(path), "--format", "json")
@@ -175,3 +175,26 @@ def test_check_parses_property_formulas(tmp_path: Path) -> None:
     ]
     assert "the net has no place 'P3'" in errors[0]["message"]
     assert errors[1]["hint"] == "did you mean 'Go'?"
+
+
+def test_check_a_folder(tmp_path: Path) -> None:
+    (tmp_path / "a.yaml").write_text((GOLDEN / "valid_minimal.yaml").read_text())
+    (tmp_path / "b.yml").write_text((GOLDEN / "zero_weight.yaml").read_text())
+    (tmp_path / "notes.txt").write_text("not a net")
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "c.yaml").write_text("format: 2\n")  # folders are not recursed
+    code, out, _ = run("check", str(tmp_path), "--format", "json")
+    assert code == 2
+    files = json.loads(out)["files"]
+    assert [(Path(f["file"]).name, f["valid"]) for f in files] == [
+        ("a.yaml", True),
+        ("b.yml", False),
+    ]
+    code, out, _ = run("check", str(tmp_path / "sub" / "c.yaml"), str(tmp_path / "a.yaml"))
+    assert code == 2
+
+
+def test_check_an_empty_folder(tmp_path: Path) -> None:
+    code, out, _ = run("check", str(tmp_path))
+    assert code == 2
+    assert "no net files in this folder" in out
