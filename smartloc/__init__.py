@@ -11,6 +11,7 @@ is loaded on first use so ``import smartloc`` stays light.
 
 from __future__ import annotations
 
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 import pluggy
@@ -33,12 +34,14 @@ __version__ = "0.1.0"
 hookimpl = pluggy.HookimplMarker("smartloc")
 """Marks a plugin function as the implementation of the smartloc hook with the same name."""
 
-_LAZY = {
-    "Runtime": "smartloc.runtime",
-    "load_config": "smartloc.runtime",
-    "open_source": "smartloc.runtime",
-    "build_registry": "smartloc.registry",
-}
+_LAZY = MappingProxyType(
+    {
+        "Runtime": "smartloc.runtime",
+        "load_config": "smartloc.runtime",
+        "open_source": "smartloc.runtime",
+        "build_registry": "smartloc.registry",
+    }
+)
 
 
 def __getattr__(name: str) -> Any:

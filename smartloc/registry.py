@@ -17,6 +17,7 @@ import os
 import sys
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any, Generic, TypeVar
 
 import pluggy
@@ -44,12 +45,14 @@ TRACE_ENV = "SMARTLOC_TRACE_HOOKS"
 
 S = TypeVar("S", LocalizerSpec[Any], MonitorSpec[Any], BehaviourSpec[Any], SourceSpec[Any])
 
-_PROVIDER_HOOKS: dict[str, tuple[str, type]] = {
-    "localizers": ("smartloc_localizers", LocalizerSpec),
-    "monitors": ("smartloc_monitors", MonitorSpec),
-    "behaviours": ("smartloc_behaviours", BehaviourSpec),
-    "sources": ("smartloc_sources", SourceSpec),
-}
+_PROVIDER_HOOKS: Mapping[str, tuple[str, type]] = MappingProxyType(
+    {
+        "localizers": ("smartloc_localizers", LocalizerSpec),
+        "monitors": ("smartloc_monitors", MonitorSpec),
+        "behaviours": ("smartloc_behaviours", BehaviourSpec),
+        "sources": ("smartloc_sources", SourceSpec),
+    }
+)
 
 
 @dataclass(frozen=True)

@@ -40,7 +40,7 @@ __all__ = ["BAR_CYCLE_US", "BAR_HOUGH_US", "command", "corridor_scan", "run_cycl
 BAR_CYCLE_US = 200.0
 BAR_HOUGH_US = 1000.0
 
-_PAPER_ROWS = [
+_PAPER_ROWS = (
     {"v_s_mm2": 91494439.0, "reliability": 0.12, "corruption": 0.1},
     {"v_s_mm2": 40701845.0, "reliability": 0.89, "corruption": 0.05},
     {"v_s_mm2": 29988312.0, "reliability": 0.74, "corruption": 0.1},
@@ -49,7 +49,7 @@ _PAPER_ROWS = [
     {"v_s_mm2": 1438415.0, "reliability": 0.51, "corruption": 0.50},
     {"v_s_mm2": 1438415.0, "reliability": 0.211, "corruption": 0.55},
     {"v_s_mm2": 1438415.0, "reliability": 0.978, "corruption": 0.013},
-]
+)
 
 
 def corridor_scan(n_beams: int = 361, seed: int = 0) -> LaserScan:

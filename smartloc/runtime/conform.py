@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from smartloc.errors import InvalidMarkingError, UnknownNameError
+from smartloc.errors import InvalidMarkingError, LivelockError, UnknownNameError
 from smartloc.net import engine
 from smartloc.net.compiled import compile_net
 from smartloc.net.model import Net
@@ -134,7 +134,7 @@ def conform_run(
         what the net allows.
 
     Raises:
-        LivelockError: The net's closure does not terminate for some recorded events.
+        LivelockError: The net's closure does not terminate from its own start-up marking.
     """
     cnet = compile_net(net)
     start = engine.start(cnet, bound=bound)
@@ -161,9 +161,31 @@ def conform_run(
             )
     for line, cycle in run.cycles:
         events = tuple(cycle["events"])
-        step = engine.run_cycle(cnet, marking, events, bound=bound)
-        expected = engine.marking_to_dict(cnet, step.marking)
         recorded_dict = {str(k): int(v) for k, v in cycle["marking"].items() if v}
+        try:
+            step = engine.run_cycle(cnet, marking, events, bound=bound)
+        except LivelockError as exc:
+            # Only reachable from a recorded marking the net itself never produces (the
+            # replay resumed there after an earlier deviation): report and resynchronise.
+            deviations.append(
+                Deviation(
+                    cycle=int(cycle["cycle"]),
+                    line=line,
+                    events=events,
+                    expected={},
+                    recorded=recorded_dict,
+                    fired_expected=exc.cycle,
+                    fired_recorded=_recorded_fired(cycle),
+                    reason="from the previous recorded marking the net's closure does not"
+                    f" terminate ({' -> '.join(exc.cycle)})",
+                )
+            )
+            try:
+                marking = engine.marking_from_dict(cnet, recorded_dict)
+            except (UnknownNameError, InvalidMarkingError):
+                marking = engine.start(cnet, bound=bound).marking
+            continue
+        expected = engine.marking_to_dict(cnet, step.marking)
         try:
             recorded = engine.marking_from_dict(cnet, recorded_dict)
         except (UnknownNameError, InvalidMarkingError) as exc:

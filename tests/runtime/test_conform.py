@@ -138,3 +138,19 @@ def test_writer_keeps_finished_cycles_when_a_run_stops(tmp_path: Path) -> None:
     # not closed: the line is already on disk
     assert json.loads(path.read_text())["marking"] == {"P1": 1}
     writer.close()
+
+
+def test_replay_from_a_livelocking_recorded_marking_is_a_deviation(tmp_path: Path) -> None:
+    # Cycle 0 records both P9 and P10 (impossible in the net): resuming there, t11 and t12
+    # would fire forever; the replay reports it instead of hanging or crashing.
+    path = tmp_path / "run.jsonl"
+    bad = {"P2": 1, "P3": 1, "P5": 1, "P9": 1, "P10": 1, "P11": 1}
+    path.write_text(
+        json.dumps({"cycle": 0, "events": [], "marking": bad})
+        + "\n"
+        + json.dumps({"cycle": 1, "events": ["NotLocSucc"], "marking": bad})
+        + "\n"
+    )
+    report = conform_run(read_run(path), load_net(_net_path()))
+    assert [d.cycle for d in report.deviations] == [0, 1]
+    assert "does not terminate (t11 -> t12" in report.deviations[1].reason
