@@ -33,6 +33,7 @@ def test_bench_reports_every_method_on_the_same_queries(tmp_path: Path) -> None:
     assert lut["theta_bins"] == 64 and lut["table_mb"] > 0
     assert lut["particle"]["queries"] == 50 * 12 and lut["uniform"]["queries"] == 200 * 12
     assert set(result["results"]["bars"]) >= {"lut_particle_ok", "lut_uniform_ok", "lut_build_ok"}
+    assert lut["uniform"]["queries_per_cpu_s"] > 0 and lut["build_cpu_s"] >= 0
 
 
 def test_cli_json_is_pure_and_bad_options_exit_2(tmp_path: Path) -> None:
