@@ -324,6 +324,9 @@ class BehaviourSpec(Generic[O]):
         create: Factory ``(options, context) -> Behaviour``.
         actions: The place-action names it carries out (e.g. ``("motion", "say")``).
         description: One line for ``smartloc plugins``.
+        values: For actions whose value is one of a few words, the allowed words (e.g.
+            ``{"motion": ("random", "planned", "stop")}``); the config loader checks the net's
+            actions against them before the run starts.
     """
 
     name: str
@@ -331,6 +334,7 @@ class BehaviourSpec(Generic[O]):
     create: Callable[[O, SetupContext], Behaviour]
     actions: tuple[str, ...] = ()
     description: str = ""
+    values: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -31,6 +31,10 @@ from smartloc.se2 import Pose2D
 from smartloc.sources import MotionCommand
 
 __all__ = [
+    "MOTION_MODES",
+    "POSE_SOURCES",
+    "SAMPLE_MODES",
+    "UPDATE_MODES",
     "MotionBehaviour",
     "MotionOptions",
     "PoseSourceBehaviour",
@@ -40,6 +44,12 @@ __all__ = [
     "UpdateGateBehaviour",
     "smartloc_behaviours",
 ]
+
+
+MOTION_MODES = ("random", "planned", "stop")
+POSE_SOURCES = ("localizer", "odometry", "none")
+UPDATE_MODES = ("normal", "skip")
+SAMPLE_MODES = ("global", "tracking")
 
 
 def _choice(action: str, value: ActionValue, allowed: tuple[str, ...]) -> str:
@@ -72,7 +82,7 @@ class MotionBehaviour:
         """Request the marked motion mode (every cycle, so a restarted robot catches up)."""
         if "motion" not in actions:
             return
-        mode = _choice("motion", actions["motion"], ("random", "planned", "stop"))
+        mode = _choice("motion", actions["motion"], MOTION_MODES)
         goals = self._goals if mode == "planned" else ()
         if mode == "random":
             control.request_motion(MotionCommand("random", goals, self._speed))
@@ -89,7 +99,7 @@ class PoseSourceBehaviour:
         """Set the pose source of this cycle."""
         if "pose_source" not in actions:
             return
-        source = _choice("pose_source", actions["pose_source"], ("localizer", "odometry", "none"))
+        source = _choice("pose_source", actions["pose_source"], POSE_SOURCES)
         if source == "localizer":
             control.set_pose_source("localizer")
         elif source == "odometry":
@@ -105,7 +115,7 @@ class UpdateGateBehaviour:
         """Enable or skip the next cycle's sensor update."""
         if "update" not in actions:
             return
-        value = _choice("update", actions["update"], ("normal", "skip"))
+        value = _choice("update", actions["update"], UPDATE_MODES)
         control.set_update(value == "normal")
 
 
@@ -119,7 +129,7 @@ class SampleBehaviour:
         """Switch the sample regime when the marked one changes."""
         if "samples" not in actions:
             return
-        mode = _choice("samples", actions["samples"], ("global", "tracking"))
+        mode = _choice("samples", actions["samples"], SAMPLE_MODES)
         if mode == self._mode:
             return
         self._mode = mode
@@ -200,11 +210,37 @@ def _speech(options: SpeechOptions, context: SetupContext) -> SpeechBehaviour:
 def smartloc_behaviours() -> list[BehaviourSpec[Any]]:
     """The five built-in behaviours."""
     return [
-        BehaviourSpec("motion", MotionOptions, _motion, ("motion",), "random / planned / stop"),
         BehaviourSpec(
-            "pose_source", NoOptions, _pose_source, ("pose_source",), "published pose source"
+            "motion",
+            MotionOptions,
+            _motion,
+            ("motion",),
+            "random / planned / stop",
+            values={"motion": MOTION_MODES},
         ),
-        BehaviourSpec("update_gate", NoOptions, _update, ("update",), "skip the sensor update"),
+        BehaviourSpec(
+            "pose_source",
+            NoOptions,
+            _pose_source,
+            ("pose_source",),
+            "published pose source",
+            values={"pose_source": POSE_SOURCES},
+        ),
+        BehaviourSpec(
+            "update_gate",
+            NoOptions,
+            _update,
+            ("update",),
+            "skip the sensor update",
+            values={"update": UPDATE_MODES},
+        ),
         BehaviourSpec("speech", SpeechOptions, _speech, ("say",), "log / espeak-ng speech"),
-        BehaviourSpec("samples", NoOptions, _samples, ("samples",), "global / tracking samples"),
+        BehaviourSpec(
+            "samples",
+            NoOptions,
+            _samples,
+            ("samples",),
+            "global / tracking samples",
+            values={"samples": SAMPLE_MODES},
+        ),
     ]

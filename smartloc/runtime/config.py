@@ -258,6 +258,36 @@ def _load_net(config: RobotConfig, base_dir: Path, doc: LocatedYaml) -> tuple[Ne
         raise ConfigError.single(f"cannot read the net: {exc}", file=str(path)) from exc
 
 
+def _check_action_values(
+    net: Net, net_path: Path, behaviours: list[ResolvedPart]
+) -> list[Diagnostic]:
+    """Net actions whose value a configured behaviour does not accept, located in the net."""
+    allowed: dict[str, tuple[str, tuple[str, ...]]] = {}
+    for b in behaviours:
+        for action, words in b.provided.spec.values.items():
+            allowed.setdefault(action, (b.name, tuple(words)))
+    found: list[Diagnostic] = []
+    for place, acts in net.actions.items():
+        for action, value in acts.items():
+            if action in allowed and value not in allowed[action][1]:
+                behaviour, words = allowed[action]
+                close = difflib.get_close_matches(str(value), list(words), n=1)
+                found.append(
+                    Diagnostic(
+                        message=f"action {action}: {value!r} is not one of {', '.join(words)}"
+                        f" (behaviour {behaviour})",
+                        file=str(net_path),
+                        path=("actions", place, action),
+                        element=place,
+                        hint=f"did you mean {close[0]!r}?" if close else "fix the net's action",
+                    )
+                )
+    if found and net_path.suffix.lower() in (".yaml", ".yml"):
+        doc = load_yaml(net_path, error_cls=ConfigError)
+        found = [doc.located(d) for d in found]
+    return found
+
+
 def resolve_config(
     doc: LocatedYaml, registry: Registry, *, path: Path | None = None
 ) -> LoadedConfig:
@@ -382,6 +412,9 @@ def resolve_config(
                 )
     if diags:
         raise ConfigError([doc.located(d, at_key=True) for d in diags])
+    bad_values = _check_action_values(net, net_path, behaviours)
+    if bad_values:
+        raise ConfigError(bad_values)
     net_events = set(net.events)
     for m in monitors:
         silent = [e for e in m.provided.spec.events if e not in net_events]

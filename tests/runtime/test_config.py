@@ -121,3 +121,21 @@ def test_monitor_events_the_net_ignores_are_warnings(tmp_path: Path) -> None:
     )
     assert len(loaded.warnings) == 1
     assert "Polygonal, NotPolygonal" in loaded.warnings[0]
+
+
+def test_net_action_values_are_checked_against_the_behaviours(tmp_path: Path) -> None:
+    from smartloc.resources import find_bundled_net
+
+    shipped = find_bundled_net("smart_localization")
+    assert shipped is not None
+    net = tmp_path / "net.yaml"
+    net.write_text(shipped.read_text().replace("P3: {motion: random}", "P3: {motion: randon}"))
+    errors = _errors(tmp_path, GOOD.replace("net: smart_localization", "net: net.yaml"))
+    line = next(i for i, t in enumerate(net.read_text().splitlines(), 1) if "randon" in t)
+    assert len(errors) == 1
+    assert errors[0].startswith(f"{net}:{line}:")
+    assert (
+        "actions.P3.motion: action motion: 'randon' is not one of random, planned, stop"
+        in (errors[0])
+    )
+    assert "did you mean 'random'?" in errors[0]
