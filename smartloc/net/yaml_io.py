@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -146,12 +147,31 @@ def _net_from_document(doc: LocatedYaml, *, closure_checks: bool) -> Net:
             doc.located(d, at_key=True)
             for d in _partial_checks(doc.data, closure_checks=closure_checks)
         ]
-        raise NetFileError(sort_diagnostics(found)) from None
+        raise NetFileError(sort_diagnostics(_with_elements(found, doc.data))) from None
     problems = [*doc.duplicates]
     problems += [doc.located(d, at_key=True) for d in check_net(net, closure_checks=closure_checks)]
     if problems:
-        raise NetFileError(sort_diagnostics(problems))
+        raise NetFileError(sort_diagnostics(_with_elements(problems, doc.data)))
     return net
+
+
+def _with_elements(diagnostics: list[Diagnostic], data: Any) -> list[Diagnostic]:
+    """Fill in the element id (place/transition id, property name) from the raw data."""
+    out: list[Diagnostic] = []
+    for d in diagnostics:
+        path = d.path
+        element = d.element
+        if element is None and len(path) >= 2 and isinstance(path[1], int):
+            items = data.get(path[0]) if isinstance(data, Mapping) else None
+            if isinstance(items, list) and 0 <= path[1] < len(items):
+                item = items[path[1]]
+                key = "name" if path[0] == "properties" else "id"
+                if isinstance(item, Mapping) and isinstance(item.get(key), str):
+                    element = item[key]
+        elif element is None and len(path) >= 2 and path[0] == "actions":
+            element = str(path[1])
+        out.append(d if element == d.element else replace(d, element=element))
+    return out
 
 
 def parse_net_yaml(text: str, filename: str | None = None, *, closure_checks: bool = True) -> Net:

@@ -58,7 +58,7 @@ def test_check_json_is_pure_json() -> None:
         "path": "places[1].tokens",
         "message": "initial tokens must be 0 or more, got -1",
         "hint": "write a whole number >= 0",
-        "element": None,
+        "element": "P2",
     }
     assert len(files[1]["errors"]) == 8
 

@@ -379,3 +379,18 @@ def test_dump_quotes_what_yaml_would_misread(word: str) -> None:
         }
     )
     assert parse_net_yaml(dump_net_yaml(net)) == net
+
+
+def test_diagnostics_name_their_element() -> None:
+    with pytest.raises(NetFileError) as info:
+        parse_net_yaml((GOLDEN / "several_errors.yaml").read_text(), "several_errors.yaml")
+    assert [d.element for d in info.value.diagnostics] == [
+        "P2",
+        "P1",
+        "t1",
+        "t1",
+        "t2",
+        "t3",
+        "P9",
+        "safe",
+    ]
