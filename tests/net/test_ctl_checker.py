@@ -195,3 +195,25 @@ def test_lasso_with_a_cycle_of_two() -> None:
     assert not ex.holds
     assert ex.path.states == (0, 1, 2, 1) and ex.path.loop_start == 1
     assert_valid_path(space, ex.path)
+
+
+def test_bare_live_is_every_transition_live() -> None:
+    # a loops on 0 and 1; b leads 0 -> 1 once and can never fire again
+    space = kripke(["", ""], [(0, 0, "a"), (0, 1, "b"), (1, 1, "a")])
+    checker = Checker(space)
+    assert checker.holds(parse_formula("live(a)"))
+    assert not checker.holds(parse_formula("live(b)"))
+    ex = checker.explain(parse_formula("live"))
+    assert not ex.holds
+    assert "transition b is not live" in ex.notes
+    assert ex.path.states == (0, 1)  # the path to where b can no longer fire
+
+
+def test_deepest_accepted_formula_checks_without_recursion_errors() -> None:
+    from smartloc.net.ctl.grammar import MAX_DEPTH
+
+    text = " & ".join(["EF p"] * (MAX_DEPTH - 2))  # depth MAX_DEPTH - 1; negated: MAX_DEPTH
+    checker = Checker(CHAIN)
+    f = parse_formula(text)
+    assert checker.holds(f)
+    assert checker.explain(parse_formula("!(" + text + ")")).path.states[0] == 0

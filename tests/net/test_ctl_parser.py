@@ -231,3 +231,77 @@ def formulas() -> st.SearchStrategy[Formula]:
 @given(formulas())
 def test_print_then_parse_is_identity(f: Formula) -> None:
     assert parse_formula(to_text(f)) == f
+
+
+def test_deep_nesting_is_a_located_error_not_a_crash() -> None:
+    with pytest.raises(FormulaError, match="nests more than 60 levels"):
+        parse_formula("(" * 5000 + "P1" + ")" * 5000)
+    with pytest.raises(FormulaError, match="nests more than 60 levels"):
+        parse_formula("!" * 5000 + "P1")
+    with pytest.raises(FormulaError, match="nests more than 60 levels"):
+        parse_formula("-" * 5000 + "P1 > 0")
+    with pytest.raises(FormulaError, match="300 levels deep"):
+        parse_formula(" & ".join(["P1"] * 300))
+    # long chains within the limits parse (and '->' chains need no recursion)
+    assert parse_formula(" -> ".join(["P1"] * 200)) is not None
+    assert parse_formula(" & ".join(["P1"] * 200)) is not None
+
+
+def test_bare_live_means_every_transition() -> None:
+    assert parse_formula("live") == Shortcut("live")
+    assert parse_formula("live & live(t1)") == BinBool(
+        "&", Shortcut("live"), Shortcut("live", "t1")
+    )
+    assert to_text(Shortcut("live")) == "live"
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(
+        st.sampled_from(
+            [
+                "P1",
+                "2",
+                "(",
+                ")",
+                "[",
+                "]",
+                ",",
+                "!",
+                "&",
+                "|",
+                "->",
+                "<->",
+                "==",
+                "<=",
+                "+",
+                "-",
+                "*",
+                "EX",
+                "AX",
+                "EF",
+                "AG",
+                "E",
+                "A",
+                "U",
+                "true",
+                "live",
+                "bounded",
+                "enabled",
+                '"',
+                "$",
+                " ",
+            ]
+        ),
+        max_size=25,
+    )
+)
+def test_garbage_never_crashes(tokens: list[str]) -> None:
+    text = " ".join(tokens)
+    try:
+        f = parse_formula(text)
+    except FormulaError as exc:
+        (diag,) = exc.diagnostics
+        assert "at character" in diag.message
+    else:
+        assert parse_formula(to_text(f)) == f

@@ -277,18 +277,15 @@ def test_shortcuts_match_the_mcc_verdicts(model: str) -> None:
     """safe / deadlock_free / reversible / live(t) for all t on the plain graph against the
     Model Checking Contest's verdicts; a deadlock counterexample replays through the engine."""
     from smartloc.net.compiled import compile_net
-    from smartloc.net.ctl import to_text
-    from smartloc.net.ctl.ast import Shortcut
     from smartloc.net.engine import enabled, fire, initial_marking, marking_to_dict
 
     oracle = mcc_oracle(model)
     net = load_net(shared_file(f"pnml/{model}/model.pnml"), closure_checks=False)
-    live_all = " & ".join(to_text(Shortcut("live", t)) for t in net.transition_ids)
     props = [
         Property(name="safe", formula="safe", graph="plain"),
         Property(name="deadlock_free", formula="deadlock_free", graph="plain"),
         Property(name="reversible", formula="reversible", graph="plain"),
-        Property(name="live", formula=live_all, graph="plain"),
+        Property(name="live", formula="live", graph="plain"),
     ]
     report = verify_net(net, properties=props)
     assert report.graphs["plain"].states == int(oracle["states"])

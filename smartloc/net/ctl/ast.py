@@ -317,7 +317,7 @@ def to_text(f: Formula, parent: int = 0) -> str:
         text = f"{f.quantifier}[{to_text(f.left)} U {to_text(f.right)}]"
     else:
         if f.arg is None:
-            text = f.name
+            text = f.name  # also bare `live`
         elif isinstance(f.arg, int):
             text = f"{f.name}({f.arg})"
         elif isinstance(f.arg, str):

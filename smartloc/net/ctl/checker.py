@@ -244,6 +244,12 @@ class Checker:
         return best
 
     # ------------------------------------------------------------------ evaluation
+    def _all_transitions(self) -> tuple[str, ...]:
+        sp = self.space
+        if sp.transitions:
+            return sp.transitions
+        return sp.actions if sp.edge_fired is None else ()
+
     def _edge_mask(self, events: Sequence[str]) -> BoolArray | None:
         if not events:
             return None
@@ -348,6 +354,11 @@ class Checker:
             a, b = self.sat(f.left), self.sat(f.right)
             return self._eu(a, b) if f.quantifier == "E" else self._au(a, b)
         if isinstance(f, Shortcut):
+            if f.name == "live" and f.arg is None:
+                out = np.ones(self.n, dtype=bool)
+                for t in self._all_transitions():
+                    out &= self.sat(Shortcut("live", t))
+                return out
             return self.sat(expand_shortcut(f))
         raise TypeError(f"not a formula: {f!r}")  # pragma: no cover
 
@@ -498,6 +509,14 @@ class Checker:
         """A path from ``s`` showing ``f`` holds (``positive``) or fails there."""
         here = Path((s,))
         if isinstance(f, Shortcut):
+            if f.name == "live" and f.arg is None:
+                if positive:
+                    return here
+                dead = next(
+                    t for t in self._all_transitions() if not self.sat(Shortcut("live", t))[s]
+                )
+                notes.append(f"transition {dead} is not live")
+                return self._witness(s, Shortcut("live", dead), False, notes)
             return self._witness(s, expand_shortcut(f), positive, notes)
         if isinstance(f, Not):
             return self._witness(s, f.arg, not positive, notes)

@@ -53,9 +53,25 @@ from smartloc.net.ctl.ast import (
     Shortcut,
     Unary,
     Until,
+    subformulas,
 )
 
-__all__ = ["KEYWORDS", "FormulaLocation", "parse_formula"]
+__all__ = [
+    "KEYWORDS",
+    "MAX_DEPTH",
+    "MAX_NESTING",
+    "FormulaLocation",
+    "formula_depth",
+    "parse_formula",
+]
+
+#: Deepest nesting of parentheses and prefix operators the parser accepts.
+MAX_NESTING: int = 60
+
+#: Deepest syntax tree accepted (long ``&``/``|`` chains nest too); deeper formulas would
+#: exhaust the recursion of the checker. Split such a formula into several properties, or use
+#: the ``live`` shortcut for "every transition is live".
+MAX_DEPTH: int = 250
 
 #: Words that are not names (quote a place called like one: ``"EF"``). ``E`` and ``A`` are
 #: path quantifiers only when ``[`` follows, names otherwise.
@@ -182,6 +198,7 @@ class _Parser:
         self.tokens = _tokenize(text)
         self.i = 0
         self.furthest: _ParseError | None = None
+        self.depth = 0
 
     # -- token helpers
     @property
@@ -237,11 +254,15 @@ class _Parser:
         return left
 
     def implies(self) -> Formula:
-        left = self.disjunction()
-        if self.is_sym("->"):
+        # '->' is right-associative: collect the chain, then fold it from the right.
+        parts = [self.disjunction()]
+        while self.is_sym("->"):
             self.advance()
-            return BinBool("->", left, self.implies())
-        return left
+            parts.append(self.disjunction())
+        out = parts[-1]
+        for left in reversed(parts[:-1]):
+            out = BinBool("->", left, out)
+        return out
 
     def disjunction(self) -> Formula:
         left = self.conjunction()
@@ -258,6 +279,19 @@ class _Parser:
         return left
 
     def unary(self) -> Formula:
+        self.depth += 1
+        try:
+            if self.depth > MAX_NESTING:
+                raise _ParseError(
+                    self.tok.pos,
+                    f"the formula nests more than {MAX_NESTING} levels deep",
+                    hint="split it into several properties",
+                )
+            return self._unary()
+        finally:
+            self.depth -= 1
+
+    def _unary(self) -> Formula:
         tok = self.tok
         if self.is_sym("!") or self.is_word("not"):
             self.advance()
@@ -350,8 +384,8 @@ class _Parser:
     def shortcut(self, word: str) -> Formula:
         tok = self.advance()
         kind = SHORTCUTS[word]
-        if kind is None:
-            return Shortcut(word, None, tok.pos)
+        if kind is None or (word == "live" and not self.is_sym("(")):
+            return Shortcut(word, None, tok.pos)  # bare `live`: every transition is live
         self.expect_sym("(", f"after '{word}'")
         arg: int | str | Formula
         if kind == "int":
@@ -400,6 +434,19 @@ class _Parser:
         return left
 
     def factor(self) -> Expr:
+        self.depth += 1
+        try:
+            if self.depth > MAX_NESTING:
+                raise _ParseError(
+                    self.tok.pos,
+                    f"the expression nests more than {MAX_NESTING} levels deep",
+                    hint="simplify it",
+                )
+            return self._factor()
+        finally:
+            self.depth -= 1
+
+    def _factor(self) -> Expr:
         tok = self.tok
         if tok.kind == "int":
             self.advance()
@@ -431,9 +478,30 @@ def parse_formula(text: str, location: FormulaLocation | None = None) -> Formula
             what was expected and what was found.
     """
     try:
-        return _Parser(text).parse()
+        f = _Parser(text).parse()
     except _ParseError as problem:
         raise formula_error(text, problem.pos, problem.message, problem.hint, location) from None
+    depth = formula_depth(f)
+    if depth > MAX_DEPTH:
+        raise formula_error(
+            text,
+            0,
+            f"the formula is {depth} levels deep (at most {MAX_DEPTH})",
+            "split it into several properties (bare `live` covers every transition)",
+            location,
+        )
+    return f
+
+
+def formula_depth(f: Formula) -> int:
+    """Depth of a syntax tree (computed without recursion)."""
+    deepest = 0
+    stack: list[tuple[Formula, int]] = [(f, 1)]
+    while stack:
+        node, d = stack.pop()
+        deepest = max(deepest, d)
+        stack.extend((sub, d + 1) for sub in subformulas(node))
+    return deepest
 
 
 def formula_error(
@@ -449,9 +517,18 @@ def formula_error(
     column = None
     if loc.column is not None and "\n" not in text:
         column = loc.column + pos
-    pointer = f"{text[:pos]}<here>{text[pos:]}" if "\n" not in text else text
+    flat = " ".join(text.split())
+    shown = text if len(flat) <= 80 else flat[:60] + "..."
+    if "\n" in text:
+        pointer = flat
+    elif len(text) <= 80:
+        pointer = f"{text[:pos]}<here>{text[pos:]}"
+    else:
+        before = ("..." if pos > 30 else "") + text[max(0, pos - 30) : pos]
+        after = text[pos : pos + 30] + ("..." if pos + 30 < len(text) else "")
+        pointer = f"{before}<here>{after}"
     diag = Diagnostic(
-        message=f"{loc.source} {text!r}: at character {pos + 1}: {message} (in: {pointer})",
+        message=f"{loc.source} {shown!r}: at character {pos + 1}: {message} (in: {pointer})",
         file=loc.file,
         line=loc.line,
         column=column,

@@ -7,6 +7,7 @@
 | ``deadlock_free`` | every reachable state has an edge that fires something | ``AG !deadlock`` |
 | ``reversible`` | the initial state can be reached again from every state | ``AG EF initial`` |
 | ``live(t)`` | ``t`` can fire again from every reachable state (L4-live) | ``AG EF fireable(t)`` |
+| ``live`` | every transition is live (MCC's LIVE) | ``live(t)`` for each ``t`` (checker) |
 | ``invariant(f)`` | ``f`` holds in every reachable state | ``AG f`` |
 | ``reachable(f)`` | some reachable state satisfies ``f`` | ``EF f`` |
 """
@@ -52,6 +53,8 @@ def expand_shortcut(s: Shortcut) -> Formula:
         return Unary("AG", Unary("EF", Initial()))
     if s.name == "live" and isinstance(s.arg, str):
         return Unary("AG", Unary("EF", Fireable(s.arg, s.pos)))
+    if s.name == "live" and s.arg is None:
+        return s  # needs the graph's transitions: the checker evaluates it
     if s.name in ("invariant", "reachable") and not isinstance(s.arg, int | str | None):
         return Unary("AG" if s.name == "invariant" else "EF", expand(s.arg))
     raise ValueError(f"bad shortcut {s.name}({s.arg!r})")
@@ -60,7 +63,7 @@ def expand_shortcut(s: Shortcut) -> Formula:
 def expand(f: Formula) -> Formula:
     """Replace every shortcut in ``f`` by its CTL expansion."""
     if isinstance(f, Shortcut):
-        return expand_shortcut(f)
+        return expand_shortcut(f)  # bare `live` stays (see expand_shortcut)
     if isinstance(f, Not):
         return Not(expand(f.arg))
     if isinstance(f, BinBool):
