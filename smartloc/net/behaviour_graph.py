@@ -317,25 +317,29 @@ class _Explorer:
         results: dict[Marking, tuple[str, ...]] = {}
         seen: set[tuple[Marking, int, frozenset[int]]] = set()
 
-        def go(cur: Marking, gi: int, left: frozenset[int], fired: tuple[str, ...]) -> None:
+        # Depth-first (explicit stack, runtime order first) over the orders of each tie group.
+        Frame = tuple[Marking, int, frozenset[int], tuple[str, ...]]
+        stack: list[Frame] = [(m, 0, frozenset(groups[0]) if groups else frozenset(), ())]
+        while stack:
+            cur, gi, left, fired = stack.pop()
             while gi < len(groups) and not left:
                 gi += 1
                 left = frozenset(groups[gi]) if gi < len(groups) else frozenset()
             if gi >= len(groups):
                 results.setdefault(cur, fired)
-                return
+                continue
             key = (cur, gi, left)
             if key in seen:
-                return
+                continue
             seen.add(key)
+            children: list[Frame] = []
             for t in sorted(left):
                 rest = left - {t}
                 if is_enabled(self.cnet, cur, t):
-                    go(fire(self.cnet, cur, t), gi, rest, (*fired, self.names[t]))
+                    children.append((fire(self.cnet, cur, t), gi, rest, (*fired, self.names[t])))
                 else:
-                    go(cur, gi, rest, fired)
-
-        go(m, 0, frozenset(groups[0]) if groups else frozenset(), ())
+                    children.append((cur, gi, rest, fired))
+            stack.extend(reversed(children))
         return results
 
     def cycle(self, m: Marking, events: tuple[str, ...]) -> dict[Marking, tuple[str, ...]]:

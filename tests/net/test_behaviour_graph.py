@@ -229,3 +229,15 @@ def test_long_closure_needs_no_recursion() -> None:
     assert not g.livelocks
     assert g.marking_dict(1) == {"B": 900}
     assert g.edge_fired[0] == ("fill",) + ("move",) * 900
+
+
+def test_many_transitions_of_one_event() -> None:
+    n = 1100  # more than the default recursion limit
+    places = [{"id": "S", "tokens": 1}] + [{"id": f"Q{i}", "capacity": 1} for i in range(n)]
+    transitions = [
+        {"id": f"t{i}", "event": "Go", "read": ["S"], "out": [f"Q{i}"], "priority": -i}
+        for i in range(n)
+    ]
+    g = build_behaviour_graph(mk(places, transitions))
+    assert not g.livelocks
+    assert g.edge_fired[0] == tuple(f"t{i}" for i in range(n))
