@@ -82,7 +82,18 @@ def sim(
             hint=f"use at most {spec.max_count}, or raise people.max_count in the world file",
         )
     simulator = Simulator(world, options, seed=seed, people=people)
-    summary = write_simulation(simulator, steps, out_dir)
+    if fmt == "json":
+        summary = write_simulation(simulator, steps, out_dir)
+    else:
+        from rich.progress import Progress
+
+        from smartloc.cli._common import err_console
+
+        with Progress(console=err_console(), transient=True) as progress:
+            task = progress.add_task(f"simulating {world.name}", total=steps)
+            summary = write_simulation(
+                simulator, steps, out_dir, on_frame=lambda _f: progress.advance(task)
+            )
     if fmt == "json":
         emit_json({"out": str(out_dir), **summary})
         return

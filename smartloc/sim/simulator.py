@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -314,7 +314,12 @@ class Simulator:
         )
 
 
-def write_simulation(sim: Simulator, frames: int, out_dir: str | Path) -> dict[str, Any]:
+def write_simulation(
+    sim: Simulator,
+    frames: int,
+    out_dir: str | Path,
+    on_frame: Callable[[Frame], None] | None = None,
+) -> dict[str, Any]:
     """Run ``frames`` frames and write the log files.
 
     Files written into ``out_dir`` (created): ``sim.log`` (CARMEN: ``ODOM`` per frame,
@@ -328,6 +333,7 @@ def write_simulation(sim: Simulator, frames: int, out_dir: str | Path) -> dict[s
         sim: A fresh simulator.
         frames: Number of frames to run.
         out_dir: The output folder.
+        on_frame: Called with every frame (progress displays).
 
     Returns:
         The summary, plus the written file names under ``"files"``.
@@ -343,6 +349,8 @@ def write_simulation(sim: Simulator, frames: int, out_dir: str | Path) -> dict[s
     kept: list[Frame] = []
     for _ in range(frames):
         frame = sim.step()
+        if on_frame is not None:
+            on_frame(frame)
         kept.append(frame)
         records.append(
             OdometryReading(

@@ -454,6 +454,16 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                 )
             )
     for i, event in enumerate(model.events):
+        closest = model.robot.radius_m + widest + 0.05
+        if isinstance(event, CrowdEvent) and event.distance_m < closest:
+            out.append(
+                Diagnostic(
+                    f"crowd distance {event.distance_m} m is too close: people of radius "
+                    f"{widest} m would touch the robot (radius {model.robot.radius_m} m)",
+                    path=("events", i, "distance_m"),
+                    hint=f"use at least {closest:.2f} m",
+                )
+            )
         if isinstance(event, KidnapEvent):
             tx, ty, _ = event.to
             if float(world.clearance([(tx, ty)])[0]) < model.robot.radius_m:

@@ -148,3 +148,52 @@ def test_written_frames_replay_as_a_recorded_source(tmp_path) -> None:  # type: 
 def test_bad_people_count_is_refused() -> None:
     with pytest.raises(ValueError, match="room for"):
         Simulator(load_world("corridor"), people=11)
+
+
+def test_crowd_event_corrupts_the_scan_like_fig9_then_clears() -> None:
+    """The robot stands still; 8 visitors gather at t = 60 s for 40 s, then leave (Fig. 9)."""
+    hall = load_world("exhibition_hall")
+    opts = SimOptions(
+        initial_mode="stop",
+        sonar=SonarOptions(enabled=False),
+        laser=LaserOptions(range_noise_m=0.0, dropout=0.0),
+    )
+    sim = Simulator(hall, opts, seed=4, people=20)
+
+    def corruption_at(t_end: float) -> float:
+        f = sim.step()
+        while f.time < t_end or f.scan is None:
+            f = sim.step()
+        assert f.truth is not None and f.scan is not None
+        static, _ = cast_rays(
+            (f.truth.x, f.truth.y), f.scan.angles + f.truth.theta, hall.shapes, 81.83
+        )
+        # the paper's corruption: readings off by 10 % or more from the expected range
+        return float(np.mean(np.abs(f.scan.ranges - static) >= 0.1 * static))
+
+    before = corruption_at(55.0)
+    during = corruption_at(95.0)
+    after = corruption_at(150.0)
+    assert before < 0.2
+    assert during > 0.5  # Fig. 9 (c): 55 % of the readings polluted
+    assert after < 0.2
+
+
+@pytest.mark.parametrize(
+    ("name", "low", "high"),
+    [("exhibition_hall", 0.0, 0.4), ("office_floor", 0.7, 1.0), ("corridor", 0.6, 1.0)],
+)
+def test_hough_gate_of_seed_001_sees_the_hall_as_non_polygonal(
+    name: str, low: float, high: float
+) -> None:
+    """The Hough decision of ALGORITHMS II.1 (T_H scaled to 181 beams) on simulated scans."""
+    from smartloc_hough_gate.hough import detect_lines
+
+    sim = Simulator(load_world(name), seed=0, people=0)
+    decisions = []
+    while sim.scans < 300:
+        f = sim.step()
+        if f.scan is not None and sim.scans % 4 == 0:
+            decisions.append(detect_lines(f.scan).polygonal)
+    share = float(np.mean(decisions))
+    assert low <= share <= high

@@ -92,6 +92,7 @@ def test_semantic_errors_name_the_key_and_the_fix(tmp_path: Path) -> None:
         "  - {id: r, kind: wander, region: [[1, 1], [5, 1], [5, 3], [1, 3]]}\n"
         "events:\n"
         "  - {kind: kidnap, time_s: 3, to: [6, 2, 0]}\n"
+        "  - {kind: crowd, time_s: 3, duration_s: 2, count: 2, distance_m: 0.4}\n"
         "goals: [[3, 2], [0, 0]]\n"
     )
     with pytest.raises(ConfigError) as err:
@@ -104,6 +105,7 @@ def test_semantic_errors_name_the_key_and_the_fix(tmp_path: Path) -> None:
         "robot.start",
         "goals[1]",
         "events[0].to",
+        "events[1].distance_m",
     }
     assert all(d.line is not None and d.hint for d in diags)
 
