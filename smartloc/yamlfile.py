@@ -43,6 +43,8 @@ from pydantic_core import ErrorDetails
 from smartloc.errors import ConfigError, Diagnostic, InputFileError
 
 __all__ = [
+    "MAX_DEPTH",
+    "MAX_EXPANDED_NODES",
     "KeyPath",
     "LocatedYaml",
     "Mark",
@@ -194,6 +196,8 @@ def _syntax_hint(problem: str) -> str:
         return "a value containing ': ' needs quotes, or the indentation of this line is off"
     if "expected <block end>" in problem or "did not find expected" in problem:
         return "check the indentation and that brackets and quotes are closed"
+    if "nesting depth" in problem:
+        return "smartloc files need only a few levels; check the brackets"
     if "found undefined alias" in problem:
         return "define the anchor (&name) before using the alias (*name)"
     if "expected a single document" in problem:
@@ -218,6 +222,35 @@ def _syntax_diagnostic(exc: yaml.YAMLError, filename: str | None) -> Diagnostic:
             hint=_syntax_hint(f"{problem} {exc.context or ''}"),
         )
     return Diagnostic(message=f"YAML syntax error: {exc}", file=filename)
+
+
+#: Deepest nesting accepted (smartloc files need a handful of levels).
+MAX_DEPTH = 100
+
+#: Most values a document may expand to through aliases (refuses "billion laughs" files).
+MAX_EXPANDED_NODES = 1_000_000
+
+
+class _TooComplexError(Exception):
+    """The document is too deep or expands too much through aliases (holds the diagnostic)."""
+
+    def __init__(self, diagnostic: Diagnostic) -> None:
+        super().__init__(diagnostic.message)
+        self.diagnostic = diagnostic
+
+
+def _expanded_size(node: yaml.Node, memo: dict[int, int]) -> int:
+    """Number of nodes of the document with every alias expanded (memoised per node)."""
+    known = memo.get(id(node))
+    if known is not None:
+        return known
+    size = 1
+    if isinstance(node, yaml.SequenceNode):
+        size += sum(_expanded_size(item, memo) for item in node.value)
+    elif isinstance(node, yaml.MappingNode):
+        size += sum(_expanded_size(k, memo) + _expanded_size(v, memo) for k, v in node.value)
+    memo[id(node)] = size
+    return size
 
 
 class _Walker:
@@ -255,6 +288,18 @@ class _Walker:
         if id(node) in self._seen:  # an alias: already walked where the anchor was defined
             return
         self._seen.add(id(node))
+        if len(path) > MAX_DEPTH:
+            mark = Mark.of(node)
+            raise _TooComplexError(
+                Diagnostic(
+                    message=f"the document is nested more than {MAX_DEPTH} levels deep",
+                    file=self.filename,
+                    line=mark.line,
+                    column=mark.column,
+                    path=(*path[:8], "..."),
+                    hint="smartloc files need only a few levels; check the brackets",
+                )
+            )
         if isinstance(node, yaml.SequenceNode):
             for index, item in enumerate(node.value):
                 self.walk(item, (*path, index))
@@ -305,6 +350,18 @@ def _compose(
             return None
         walker = _Walker(loader, name)
         walker.walk(node, ())
+        if _expanded_size(node, {}) > MAX_EXPANDED_NODES:
+            mark = Mark.of(node)
+            raise _TooComplexError(
+                Diagnostic(
+                    message=f"the document expands to more than {MAX_EXPANDED_NODES:,} values"
+                    " through aliases",
+                    file=name,
+                    line=mark.line,
+                    column=mark.column,
+                    hint="use fewer nested aliases (*name); smartloc files are small",
+                )
+            )
         return node, walker, loader.construct_document(node)
     finally:
         loader.dispose()
@@ -340,13 +397,27 @@ def load_yaml(
     text, name = _read_source(source, filename, error_cls)
     try:
         composed = _compose(text, name, _FAST_LOADER or yaml.SafeLoader)
-    except yaml.YAMLError:
+    except _TooComplexError as exc:
+        raise error_cls([exc.diagnostic]) from None
+    except (yaml.YAMLError, RecursionError) as first:
         # Parse again with the pure-Python loader: its messages are the ones documented and
         # tested, whether or not libyaml is installed (and it may accept what libyaml refuses).
         try:
             composed = _compose(text, name, yaml.SafeLoader)
         except yaml.YAMLError as exc:
             raise error_cls([_syntax_diagnostic(exc, name)]) from None
+        except _TooComplexError as exc:
+            raise error_cls([exc.diagnostic]) from None
+        except RecursionError:  # the pure loader recurses once per nesting level
+            if isinstance(first, yaml.YAMLError):
+                raise error_cls([_syntax_diagnostic(first, name)]) from None
+            raise error_cls.single(
+                "the document is nested too deeply to be read",
+                file=name,
+                line=1,
+                column=1,
+                hint="smartloc files need only a few levels; check the brackets",
+            ) from None
     if composed is None:
         raise error_cls.single(
             "the file is empty", file=name, line=1, column=1, hint=top_level_hint

@@ -203,3 +203,32 @@ def test_libyaml_and_pure_loader_agree(path: Path, monkeypatch: pytest.MonkeyPat
     fast = _load_or_messages(path)
     monkeypatch.setattr(yamlfile, "_FAST_LOADER", None)
     assert _load_or_messages(path) == fast
+
+
+@pytest.mark.parametrize("depth", [150, 999, 5000])
+@pytest.mark.parametrize("fast", [True, False])
+def test_deep_nesting_is_a_located_error(
+    depth: int, fast: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import smartloc.yamlfile as yamlfile
+
+    if not fast:
+        monkeypatch.setattr(yamlfile, "_FAST_LOADER", None)
+    with pytest.raises(ConfigError) as info:
+        load_yaml("a: " + "[" * depth + "]" * depth + "\n", filename="deep.yaml")
+    (d,) = info.value.diagnostics
+    assert "nest" in d.message
+    assert d.line is not None
+
+
+def test_alias_bomb_is_refused() -> None:
+    lines = ["x0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    lines += [f"x{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]" for i in range(1, 9)]
+    with pytest.raises(ConfigError) as info:
+        load_yaml("\n".join(lines) + "\n", filename="bomb.yaml")
+    assert "expands to more than 1,000,000 values" in info.value.diagnostics[0].message
+
+
+def test_small_aliases_are_fine() -> None:
+    doc = load_yaml("base: &b {x: 1}\nuse: [*b, *b]\n")
+    assert doc.data["use"] == [{"x": 1}, {"x": 1}]
