@@ -110,7 +110,6 @@ def junit_xml(outcomes: Sequence[NetOutcome], *, timestamp: dt.datetime | None =
             for gname, g in report.graphs.items():
                 ET.SubElement(props, "property", name=f"{gname}.states", value=str(g.states))
                 ET.SubElement(props, "property", name=f"{gname}.edges", value=str(g.edges))
-            per_case = seconds / max(1, len(report.properties))
             for result in report.properties:
                 counts["tests"] += 1
                 case = ET.SubElement(
@@ -119,7 +118,7 @@ def junit_xml(outcomes: Sequence[NetOutcome], *, timestamp: dt.datetime | None =
                     name=_clean(result.name),
                     classname=_clean(f"{report.net or Path(out.file).stem}.{result.graph}"),
                     file=_clean(out.file),
-                    time=f"{per_case:.6f}",
+                    time=f"{result.seconds:.6f}",
                 )
                 body = _clean(property_explanation(result))
                 if not result.conclusive:

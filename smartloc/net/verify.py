@@ -146,6 +146,7 @@ class PropertyResult:
         notes: How to read the trace; why the result is inconclusive.
         conclusive: False when the graph was truncated (the verdict may be wrong).
         description: The property's description from the net file.
+        seconds: Time to check it and build its trace, graph building excluded (s).
     """
 
     name: str
@@ -158,6 +159,7 @@ class PropertyResult:
     notes: tuple[str, ...] = ()
     conclusive: bool = True
     description: str = ""
+    seconds: float = 0.0
 
     @property
     def passed(self) -> bool:
@@ -178,6 +180,7 @@ class PropertyResult:
             "loop_start": self.loop_start,
             "notes": list(self.notes),
             "description": self.description,
+            "seconds": round(self.seconds, 6),
         }
 
 
@@ -557,7 +560,9 @@ def verify_net(
                 results.append(_plain_failure(prop, f, got, cnet))
                 continue
             space, checker = got
+        t_check = time.perf_counter()
         ex = checker.explain(f)
+        check_seconds = time.perf_counter() - t_check
         notes = list(ex.notes)
         conclusive = space.complete
         if not conclusive:
@@ -582,6 +587,7 @@ def verify_net(
                 notes=tuple(notes),
                 conclusive=conclusive,
                 description=prop.description,
+                seconds=check_seconds,
             )
         )
     return NetReport(
