@@ -208,6 +208,7 @@ def analyze_net(
             return AnalysisReport(
                 **base,
                 bounded=False,
+                safe=False,  # an unbounded place eventually holds two tokens
                 complete=False,
                 stop_reason="unbounded",
                 unbounded=km.witnesses(),

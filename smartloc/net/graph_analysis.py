@@ -188,11 +188,17 @@ def analyze_graph(graph: ReachabilityGraph) -> GraphAnalysis:
     # Which terminal components contain an edge of each transition.
     edge_comp = comps.labels[graph.edge_src]
     on_terminal = comps.terminal[edge_comp]
-    pairs = np.unique(
-        np.stack([graph.edge_transition[on_terminal].astype(np.int64), edge_comp[on_terminal]]),
-        axis=1,
-    )
-    per_transition = np.bincount(pairs[0], minlength=n_tr) if pairs.size else np.zeros(n_tr)
+    # Number the terminal components 0..K-1 and mark each (component, transition) pair once.
+    rank = np.full(comps.n_components, -1, dtype=np.int64)
+    rank[terminal] = np.arange(len(terminal), dtype=np.int64)
+    keys = rank[edge_comp[on_terminal]] * n_tr + graph.edge_transition[on_terminal]
+    if len(terminal) * n_tr <= 1 << 27:
+        seen = np.zeros(len(terminal) * n_tr, dtype=np.bool_)
+        seen[keys] = True
+        pair_keys = np.flatnonzero(seen)
+    else:
+        pair_keys = np.unique(keys)
+    per_transition = np.bincount(pair_keys % n_tr, minlength=n_tr) if n_tr else np.zeros(0)
     levels = []
     for t in range(n_tr):
         if not fired[t]:
