@@ -217,3 +217,10 @@ def test_deepest_accepted_formula_checks_without_recursion_errors() -> None:
     f = parse_formula(text)
     assert checker.holds(f)
     assert checker.explain(parse_formula("!(" + text + ")")).path.states[0] == 0
+
+
+def test_counterexample_from_the_best_initial_state() -> None:
+    # Both initial states fail AG !q; from 1 the q state is one step away, from 0 three.
+    space = kripke(["", "", "", "", "q"], [(0, 2), (2, 3), (3, 4), (1, 4), (4, 4)], initial=(0, 1))
+    ex = Checker(space).explain(parse_formula("AG !q"))
+    assert ex.path.states == (1, 4)

@@ -220,18 +220,26 @@ class Checker:
     def explain(self, f: Formula) -> Explanation:
         """The verdict of ``f`` with a counterexample (fails) or witness (holds).
 
-        The path starts in an initial state where ``f`` fails (or, when it holds, the first
-        initial state) and shows the violation; see the module docstring for the kinds.
+        The path starts in an initial state where ``f`` fails (the one giving the shortest
+        counterexample) or, when it holds, in the first initial state; see the module
+        docstring for the kinds of paths.
         """
         holds = self.holds(f)
         init = [int(s) for s in self.space.initial]
         if not init:
             return Explanation(holds, Path(()), ("the graph has no initial state",))
         sat = self.sat(f)
-        start = init[0] if holds else next(s for s in init if not sat[s])
-        notes: list[str] = []
-        path = self._witness(start, f, holds, notes)
-        return Explanation(holds, path, tuple(dict.fromkeys(notes)))
+        # A witness starts in the first initial state; a counterexample in whichever failing
+        # initial state gives the shortest one (the first 16 are tried).
+        starts = [init[0]] if holds else [s for s in init if not sat[s]][:16]
+        best: tuple[Path, list[str]] | None = None
+        for start in starts:
+            notes: list[str] = []
+            path = self._witness(start, f, holds, notes)
+            if best is None or len(path.states) < len(best[0].states):
+                best = (path, notes)
+        assert best is not None
+        return Explanation(holds, best[0], tuple(dict.fromkeys(best[1])))
 
     def shortest_path_to(self, target: BoolArray) -> Path | None:
         """A shortest path from an initial state to a ``target`` state, or ``None``."""
