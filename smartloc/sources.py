@@ -403,8 +403,9 @@ def frames_from_records(
 class RecordedSource:
     """Frames replayed from a recorded file: JSON lines of frames, or a CARMEN log.
 
-    The format is chosen by the file name: ``.jsonl`` is the frame
-    format of :func:`read_frames_jsonl`; anything else (``.log``, ``.clf``, ``.gz``) is read as
+    The format: ``.jsonl`` files hold the frame format of :func:`read_frames_jsonl`; CMU Wean
+    logs (``robotdata*.log``, recognised by content) are read with
+    :func:`smartloc.io.cmu.read_cmu`; anything else (``.log``, ``.clf``, ``.gz``) is read as
     CARMEN (streamed by :func:`smartloc.io.carmen.iter_carmen`; rear lasers are ignored).
 
     Attributes:
@@ -419,13 +420,25 @@ class RecordedSource:
     _closed: bool = field(default=False, init=False, repr=False)
 
     @property
-    def kind(self) -> Literal["jsonl", "carmen"]:
-        """``jsonl`` or ``carmen``, from the file name."""
-        return "jsonl" if self.path.name.endswith(".jsonl") else "carmen"
+    def kind(self) -> Literal["jsonl", "carmen", "cmu"]:
+        """``jsonl`` (by the file name), ``cmu`` (CMU Wean logs, by content) or ``carmen``."""
+        if self.path.name.endswith(".jsonl"):
+            return "jsonl"
+        from smartloc.io.cmu import looks_like_cmu
+
+        return "cmu" if self.path.is_file() and looks_like_cmu(self.path) else "carmen"
 
     def _all_frames(self) -> Iterator[Frame]:
-        if self.kind == "jsonl":
+        kind = self.kind
+        if kind == "jsonl":
             return read_frames_jsonl(self.path)
+        if kind == "cmu":
+            from smartloc.io.cmu import read_cmu
+
+            log = read_cmu(self.path)
+            stream: list[LaserScan | OdometryReading] = [*log.odometry, *log.scans]
+            stream.sort(key=lambda r: r.timestamp)  # stable: odometry first at equal times
+            return frames_from_records(stream)
         from smartloc.io.carmen import iter_carmen  # only CARMEN replays need the parser
 
         records = (

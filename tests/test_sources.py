@@ -137,3 +137,16 @@ def test_recorded_carmen_intel_log_yields_scans_with_raw_odometry() -> None:
     assert frames[0].scan is not None
     assert frames[0].scan.n_beams == 180
     assert frames[0].time < frames[1].time < frames[2].time
+
+
+def test_recorded_cmu_wean_log_is_recognised_by_content() -> None:
+    from tests.conftest import shared_file
+
+    path = shared_file("laser/cmu-wean/robotdata1.log.gz")
+    src = RecordedSource(path, limit=5)
+    assert src.kind == "cmu"
+    frames = list(src.frames())
+    assert len(frames) == 5
+    assert all(f.scan is not None and f.scan.n_beams == 180 for f in frames)
+    assert frames[0].scan is not None and frames[0].scan.laser_offset == Pose2D(0.25, 0.0, 0.0)
+    assert [f.time for f in frames] == sorted(f.time for f in frames)

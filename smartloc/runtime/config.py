@@ -122,7 +122,14 @@ class RobotConfig(_Model):
     name: str = Field("", description="Name of the robot or experiment.")
     description: str = Field("", description="Free text.")
     net: str = Field(min_length=1, description="Behaviour net: shipped net name or file path.")
-    map: str | None = Field(None, description="ROS map_server YAML of the map, or none.")
+    map: str | None = Field(
+        None,
+        description="The map, relative to this file: a ROS map_server YAML, a BeeSoft .dat"
+        " (CMU Wean) or an image with map_resolution; omit for none (or the source's own).",
+    )
+    map_resolution: float | None = Field(
+        None, gt=0, description="Metres per pixel of an image map (other formats state it)."
+    )
     source: SourceConfig = Field(description="Where the frames come from.")
     localizers: tuple[PartConfig, ...] = Field(min_length=1, description="Localizers, in order.")
     pose_sources: PoseSourcesConfig = Field(

@@ -19,16 +19,16 @@ __all__ = ["load_world_map", "open_source", "prepare_run", "source_generator"]
 
 
 def load_world_map(loaded: LoadedConfig) -> Any:
-    """The map the config names (a ROS map_server YAML), or ``None``.
+    """The map the config names (ROS map_server YAML, BeeSoft .dat, image), or ``None``.
 
     Raises:
-        MapFileError: The map file is invalid (located).
+        MapFileError: The map file is invalid (located), or an image has no map_resolution.
     """
     if loaded.config.map is None:
         return None
-    from smartloc.maps.ros_map import read_ros_map
+    from smartloc.maps.formats import load_map
 
-    return read_ros_map(loaded.resolve(loaded.config.map))
+    return load_map(loaded.resolve(loaded.config.map), resolution=loaded.config.map_resolution)
 
 
 def source_generator(loaded: LoadedConfig, seed: int | None = None) -> np.random.Generator:
