@@ -7,8 +7,44 @@ from pathlib import Path
 import click
 
 from smartloc.cli._common import emit_json, format_option, out_console
+from smartloc.sim.world import CrowdEvent, KidnapEvent
 
 __all__ = ["sim"]
+
+
+def _numbers(text: str, option: str, shape: str, count: int) -> list[float]:
+    try:
+        values = [float(v) for v in text.replace(",", ":").split(":")]
+    except ValueError:
+        values = []
+    if len(values) not in (count, count + 1) or (option == "--kidnap" and len(values) != count):
+        raise click.BadParameter(f"{text!r} is not {shape}", param_hint=option)
+    return values
+
+
+def _crowd(text: str) -> CrowdEvent:
+    from pydantic import ValidationError
+
+    v = _numbers(text, "--crowd", "T:D:K or T:D:K:DIST (seconds, seconds, people, metres)", 3)
+    data = {"kind": "crowd", "time_s": v[0], "duration_s": v[1], "count": int(v[2])}
+    if len(v) == 4:
+        data["distance_m"] = v[3]
+    try:
+        return CrowdEvent.model_validate(data)
+    except ValidationError as exc:
+        msg = exc.errors()[0]["msg"]
+        raise click.BadParameter(f"{text!r}: {msg}", param_hint="--crowd") from None
+
+
+def _kidnap(text: str) -> KidnapEvent:
+    from pydantic import ValidationError
+
+    v = _numbers(text, "--kidnap", "T:X,Y,DEG (seconds, metres, metres, degrees)", 4)
+    try:
+        return KidnapEvent.model_validate({"kind": "kidnap", "time_s": v[0], "to": v[1:]})
+    except ValidationError as exc:
+        msg = exc.errors()[0]["msg"]
+        raise click.BadParameter(f"{text!r}: {msg}", param_hint="--kidnap") from None
 
 
 @click.command()
@@ -28,6 +64,11 @@ __all__ = ["sim"]
     type=click.Path(exists=True, dir_okay=False, path_type=Path),
     help="YAML file of simulator options (laser, sonar, odometry, motion); see docs/simulator.md.",
 )
+@click.option("--crowd", "crowds", multiple=True, metavar="T:D:K[:DIST]",
+              help="Scenario: K people surround the robot at T s for D s.")  # fmt: skip
+@click.option("--kidnap", "kidnaps", multiple=True, metavar="T:X,Y,DEG",
+              help="Scenario: carry the robot to (X, Y, DEG) at T s.")  # fmt: skip
+@click.option("--no-world-events", is_flag=True, help="Drop the world file's own events.")
 @click.option(
     "--out",
     "out_dir",
@@ -45,6 +86,9 @@ def sim(
     mode: str,
     laser_rate: float | None,
     options_file: Path | None,
+    crowds: tuple[str, ...],
+    kidnaps: tuple[str, ...],
+    no_world_events: bool,
     out_dir: Path,
     fmt: str,
 ) -> None:
@@ -57,13 +101,17 @@ def sim(
       smartloc sim exhibition_hall --steps 3000 --seed 7 --people 20 --out hall_run
       smartloc sim office_floor --mode planned --out office_run --format json
       smartloc sim corridor --options my_sim.yaml --out corridor_run
+      smartloc sim exhibition_hall --no-world-events --crowd 30:20:10 --kidnap 80:5,25,90
     """
     from smartloc.errors import ConfigError
     from smartloc.sim.simulator import SimOptions, Simulator, write_simulation
-    from smartloc.sim.world import load_world
+    from smartloc.sim.world import load_world, with_events
     from smartloc.yamlfile import load_model
 
     world = load_world(world_name)
+    events = [_crowd(text) for text in crowds] + [_kidnap(text) for text in kidnaps]
+    if events or no_world_events:
+        world = with_events(world, events, keep_own=not no_world_events)
     options = (
         load_model(SimOptions, options_file, filename=str(options_file))
         if options_file is not None

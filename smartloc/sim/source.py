@@ -23,7 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.hookspecs import SetupContext, SourceSpec, hookimpl
 from smartloc.sim.simulator import SimOptions, Simulator
-from smartloc.sim.world import load_world
+from smartloc.sim.world import ScenarioEvent, load_world, with_events
 from smartloc.sources import Frame, MotionCommand
 
 __all__ = ["SimulatorSource", "SimulatorSourceOptions", "smartloc_sources"]
@@ -51,6 +51,10 @@ class SimulatorSourceOptions(BaseModel):
     sim: SimOptions = Field(
         default_factory=SimOptions, description="Laser, sonar, odometry noise, motion options."
     )
+    events: list[ScenarioEvent] = Field(
+        default_factory=list, description="Scenario events (crowd, kidnap) added to the world's."
+    )
+    world_events: bool = Field(True, description="Keep the world file's own events.")
 
 
 class SimulatorSource:
@@ -110,6 +114,8 @@ def _create(options: SimulatorSourceOptions, ctx: SetupContext) -> SimulatorSour
     if not candidate.is_absolute() and (ctx.base_dir / candidate).is_file():
         candidate = ctx.base_dir / candidate
     world = load_world(candidate if candidate.is_file() else options.world)
+    if options.events or not options.world_events:
+        world = with_events(world, options.events, keep_own=options.world_events)
     seed = options.seed if options.seed is not None else int(ctx.rng.integers(0, 2**31 - 1))
     sim = Simulator(world, options.sim, seed=seed, people=options.people, grid=None)
     ctx.log.info("simulating %s with %d people, seed %d", world.name, sim.n_people, seed)

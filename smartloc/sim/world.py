@@ -14,8 +14,8 @@ holding flat geometry arrays for the sensors.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -48,6 +48,7 @@ __all__ = [
     "Polyline",
     "RobotSpec",
     "Room",
+    "ScenarioEvent",
     "SimWorld",
     "WanderRoute",
     "World",
@@ -55,6 +56,7 @@ __all__ = [
     "bundled_worlds",
     "bundled_worlds_dir",
     "load_world",
+    "with_events",
     "world_checks",
     "world_schema",
 ]
@@ -207,6 +209,8 @@ class KidnapEvent(_Model):
 
 
 Event = Annotated[CrowdEvent | KidnapEvent, Field(discriminator="kind")]
+#: A scripted event of a world or scenario (``kind: crowd`` or ``kind: kidnap``).
+ScenarioEvent = Event
 
 
 class World(_Model):
@@ -380,6 +384,21 @@ def _path_clearance(
     return float(clear[k]), q[k]
 
 
+def _inside_building(world: SimWorld) -> Callable[[float, float], bool]:
+    """A test for "in the free space connected to the robot's start" (from the raster)."""
+    from smartloc.sim.rasterize import rasterize_world
+
+    grid = rasterize_world(world, max(world.model.grid_resolution_m, 0.1))
+
+    def inside(x: float, y: float) -> bool:
+        rc = grid.world_to_cell([x, y])
+        if not bool(grid.contains_cell(rc)):
+            return False
+        return bool(grid.free[int(rc[0]), int(rc[1])])
+
+    return inside
+
+
 def world_checks(model: World) -> Iterable[Diagnostic]:
     """Semantic checks of a world (ids, free start and goals, walkable routes, subdivisions).
 
@@ -444,8 +463,17 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                 hint="move the start into free space",
             )
         )
+    inside = _inside_building(world)
     for i, goal in enumerate(model.goals):
-        if float(world.clearance([goal])[0]) < model.robot.radius_m:
+        if not inside(goal[0], goal[1]):
+            out.append(
+                Diagnostic(
+                    f"goal ({goal[0]}, {goal[1]}) cannot be reached from the robot's start",
+                    path=("goals", i),
+                    hint="put the goal inside the walls, in the robot's part of the building",
+                )
+            )
+        elif float(world.clearance([goal])[0]) < model.robot.radius_m:
             out.append(
                 Diagnostic(
                     f"goal ({goal[0]}, {goal[1]}) is within the robot's radius of a wall",
@@ -466,7 +494,15 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
             )
         if isinstance(event, KidnapEvent):
             tx, ty, _ = event.to
-            if float(world.clearance([(tx, ty)])[0]) < model.robot.radius_m:
+            if not inside(tx, ty):
+                out.append(
+                    Diagnostic(
+                        f"kidnap target ({tx}, {ty}) is outside the robot's part of the building",
+                        path=("events", i, "to"),
+                        hint="carry the robot to a free place inside the walls",
+                    )
+                )
+            elif float(world.clearance([(tx, ty)])[0]) < model.robot.radius_m:
                 out.append(
                     Diagnostic(
                         f"kidnap target ({tx}, {ty}) is within the robot's radius of a wall",
@@ -507,6 +543,32 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
 
 
 # --------------------------------------------------------------------------- loading
+
+
+def with_events(
+    world: SimWorld, events: Iterable[CrowdEvent | KidnapEvent], *, keep_own: bool = True
+) -> SimWorld:
+    """The same world with other scripted events (a scenario on top of a world file).
+
+    Args:
+        world: The world.
+        events: Events to add.
+        keep_own: Keep the world file's own events (``False``: replace them).
+
+    Returns:
+        The world with the events, checked like the file's own.
+
+    Raises:
+        ConfigError: An event does not fit the world (e.g. a kidnap target inside a wall).
+    """
+    merged = [*(world.model.events if keep_own else ()), *events]
+    model = World.model_validate({**world.model.model_dump(), "events": [
+        e.model_dump() for e in merged
+    ]})  # fmt: skip
+    problems = [d for d in world_checks(model) if d.path[:1] == ("events",)]
+    if problems:
+        raise ConfigError([replace(d, file=f"{world.source} (scenario events)") for d in problems])
+    return build_world(model, source=world.source)
 
 
 def world_schema() -> dict[str, object]:

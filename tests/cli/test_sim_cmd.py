@@ -72,3 +72,24 @@ def test_too_many_people_is_a_user_error(tmp_path: Path) -> None:
     code, text = run(["corridor", "--people", "50", "--out", str(tmp_path / "o")])
     assert code == 2
     assert "at most 10" in text
+
+
+def test_scenario_options_add_and_replace_events(tmp_path: Path) -> None:
+    code, text = run(
+        ["exhibition_hall", "--steps", "120", "--no-world-events", "--crowd", "1:2:3:1.0",
+         "--kidnap", "2:5,25,90", "--out", str(tmp_path / "o"), "--format", "json"]
+    )  # fmt: skip
+    assert code == 0, text
+    assert json.loads(text)["kidnaps"] == 1
+    traj = read_tum(tmp_path / "o" / "truth.tum")
+    k = int((traj.timestamps >= 2.0 - 1e-9).argmax())
+    assert traj.poses[k][:2].tolist() == [5.0, 25.0]  # carried there at t = 2 s
+    assert abs(traj.poses[k - 1][1] - 25.0) > 5.0  # from somewhere else
+
+
+def test_bad_scenario_options_exit_2(tmp_path: Path) -> None:
+    for args in (["--crowd", "1:x"], ["--kidnap", "1:5,9"], ["--kidnap", "1:5,9,0"],
+                 ["--crowd", "1:2:0"]):  # fmt: skip
+        code, text = run(["corridor", *args, "--out", str(tmp_path / "o")])
+        assert code == 2, (args, text)
+        assert "Traceback" not in text

@@ -84,3 +84,19 @@ def test_the_net_drives_the_simulated_robot(tmp_path: Path) -> None:
     assert "planned" in modes
     assert source.simulator.scans >= 8
     assert source.simulator.mode == modes[-1]
+
+
+def test_source_options_carry_scenario_events() -> None:
+    spec = smartloc_sources()[0]
+    opts = SimulatorSourceOptions.model_validate(
+        {
+            "world": "corridor",
+            "max_frames": 25,
+            "world_events": False,
+            "events": [{"kind": "kidnap", "time_s": 1.0, "to": [30.0, 1.0, 0.0]}],
+        }
+    )
+    source = spec.create(opts, SetupContext(rng=np.random.default_rng(0)))
+    frames = list(source.frames())
+    assert frames[-1].truth is not None and frames[-1].truth.x > 29.0
+    assert source.simulator.kidnaps == 1
