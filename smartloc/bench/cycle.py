@@ -272,9 +272,27 @@ def run_cycle_bench(cycles: int = 2000, repeat: int = 200, seed: int = 0) -> dic
 
 
 @click.command("cycle")
-@click.option("--cycles", type=click.IntRange(min=10), default=2000, show_default=True)
-@click.option("--repeat", type=click.IntRange(min=5), default=200, show_default=True)
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@click.option(
+    "--cycles",
+    type=click.IntRange(min=10),
+    default=2000,
+    show_default=True,
+    help="Timed cycles per configuration (after 50 warm-up cycles).",
+)
+@click.option(
+    "--repeat",
+    type=click.IntRange(min=5),
+    default=200,
+    show_default=True,
+    help="Timed samples of the Hough gate on the synthetic scan.",
+)
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Seed of the synthetic scan noise and of the run.",
+)
 @format_option
 @click.pass_context
 def command(ctx: click.Context, cycles: int, repeat: int, seed: int, fmt: str) -> None:

@@ -25,8 +25,16 @@ __all__ = ["run"]
     type=click.Path(path_type=Path, file_okay=False),
     help="Write DIR/run.jsonl (one JSON line per cycle, after a header line).",
 )
+@click.option("--force", is_flag=True, help="Overwrite an existing DIR/run.jsonl.")
 @format_option
-def run(config: Path, steps: int | None, seed: int | None, out_dir: Path | None, fmt: str) -> None:
+def run(
+    config: Path,
+    steps: int | None,
+    seed: int | None,
+    out_dir: Path | None,
+    force: bool,
+    fmt: str,
+) -> None:
     """Run the smart-localization cycle over the config's input source.
 
     Each cycle: localizers predict, update (unless the marking says update: skip), monitors
@@ -37,7 +45,7 @@ def run(config: Path, steps: int | None, seed: int | None, out_dir: Path | None,
 
     \b
     Examples:
-      smartloc run configs/scripted_paper.yaml --out runs/paper
+      smartloc run configs/scripted_paper.yaml --out runs/paper --force
       smartloc run configs/intel_hough.yaml --steps 100 --seed 3 --format json
     """
     from smartloc.registry import build_registry
@@ -50,7 +58,7 @@ def run(config: Path, steps: int | None, seed: int | None, out_dir: Path | None,
         if fmt == "text":
             err.print(f"[yellow]warning:[/] {warning}", markup=True)
     runtime, source = prepare_run(loaded, registry, seed=seed)
-    writer = RunWriter(out_dir / "run.jsonl") if out_dir is not None else None
+    writer = RunWriter(out_dir / "run.jsonl", overwrite=force) if out_dir is not None else None
     events: Counter[str] = Counter()
     sources: Counter[str] = Counter()
     last: dict[str, Any] = {}

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
-from smartloc.errors import InputFileError
+from smartloc.errors import InputFileError, OutputFileError
 
 __all__ = [
     "RUN_FORMAT",
@@ -131,10 +131,28 @@ class CycleRecord:
 class RunWriter:
     """Writes ``run.jsonl`` line by line, flushing each line."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, path: Path, *, overwrite: bool = True) -> None:
+        """Open ``path`` for writing.
+
+        Args:
+            path: The record file (its folder is created).
+            overwrite: Replace an existing file; when False an existing file is an error and
+                is left untouched.
+
+        Raises:
+            OutputFileError: The file exists (and ``overwrite`` is False) or cannot be written.
+        """
         self.path = path
-        path.parent.mkdir(parents=True, exist_ok=True)
-        self._out: IO[str] = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed in close()
+        if not overwrite and path.exists():
+            raise OutputFileError(
+                f"{path}: a run record is already there; pass --force to overwrite it or choose"
+                " another --out folder"
+            )
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            self._out: IO[str] = open(path, "w", encoding="utf-8")  # noqa: SIM115 - see close()
+        except OSError as exc:
+            raise OutputFileError(f"{path}: cannot write the run record: {exc.strerror}") from exc
         self.cycles = 0
 
     def header(self, header: RunHeader) -> None:

@@ -59,3 +59,17 @@ def test_bad_config_json_error_is_pure_json(tmp_path: Path) -> None:
     assert result.returncode == 2
     data = json.loads(result.stdout)
     assert any(d["path"] == "source" for d in data["diagnostics"])
+
+
+def test_an_existing_record_is_not_overwritten_without_force(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    out.mkdir()
+    record = out / "run.jsonl"
+    record.write_text("precious\n")
+    result = CliRunner().invoke(main, ["run", str(CONFIG), "--out", str(out)])
+    assert result.exit_code == 2
+    assert "pass --force to overwrite it" in result.output
+    assert record.read_text() == "precious\n"
+    forced = CliRunner().invoke(main, ["run", str(CONFIG), "--out", str(out), "--force"])
+    assert forced.exit_code == 0
+    assert record.read_text().startswith('{"kind":"header"')
