@@ -21,6 +21,7 @@ import heapq
 import itertools
 import math
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -63,7 +64,7 @@ class MotionOptions(BaseModel):
     wander_turn_noise_dps: float = Field(
         25.0, ge=0, description="Random curvature drift of exploration, deg/s per sqrt(s)."
     )
-    planner: str = Field("dijkstra", pattern="^(dijkstra|astar)$", description="Path search.")
+    planner: Literal["dijkstra", "astar"] = Field("dijkstra", description="Path search.")
     plan_resolution_m: float = Field(0.1, gt=0, description="Planning grid cell, metres.")
     inflation_margin_m: float = Field(0.2, ge=0, description="Extra clearance beyond the radius.")
     lookahead_m: float = Field(0.6, gt=0, description="Pure-pursuit look-ahead distance, m.")

@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smartloc.se2 import Pose2D, between
 from smartloc.sim.robot import DiffDrive, Odometry, OdometryNoise, arc_motion
@@ -72,3 +74,27 @@ def test_diff_drive_clips_commands() -> None:
     robot.command(3.0, -5.0)
     assert (robot.v, robot.omega) == (0.5, -1.0)
     assert robot.turn_only(1.0).x == 0.0
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.floats(-1.0, 1.0), st.floats(-2.0, 2.0), st.floats(0.01, 0.3)),
+        min_size=1,
+        max_size=30,
+    ),
+    st.tuples(st.floats(-20, 20), st.floats(-20, 20), st.floats(-math.pi, math.pi)),
+)
+def test_noise_free_odometry_tracks_any_command_sequence(commands: list, start: tuple) -> None:
+    """Invariant: without noise, start ⊕ odometry is the true pose, whatever the commands."""
+    truth = Pose2D(*start)
+    first = truth
+    odo = Odometry(QUIET, np.random.default_rng(0))
+    for v, w, dt in commands:
+        nxt = arc_motion(truth, v, w, dt)
+        odo.update(truth, nxt)
+        truth = nxt
+    rel = between(first.as_array(), truth.as_array())
+    got = odo.pose.as_array()
+    np.testing.assert_allclose(got[:2], rel[:2], atol=1e-7)
+    assert abs(math.remainder(got[2] - rel[2], 2 * math.pi)) < 1e-7
