@@ -72,6 +72,9 @@ def test_paper_fig8_and_fig9_through_the_shipped_config() -> None:
     assert back.marking == ABSOLUTE
     assert back.pose_source == "localizer"
     assert back.said == ()
+    # The frames carry a (synthetic) scan: the update runs every cycle except the one after
+    # the crowd, while P12 (update: skip) was marked.
+    assert [r.updated for r in records] == [True] * 7 + [False]
 
 
 def test_update_is_skipped_while_p12_is_marked(config_factory: Any) -> None:
