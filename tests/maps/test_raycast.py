@@ -18,6 +18,7 @@ from smartloc.maps.raycast import (
     RayCastOptions,
     make_raycaster,
 )
+from smartloc.maps.wean import read_wean_map
 from tests.conftest import shared_file
 
 ALL = ("exact", "edt", "lut")
@@ -100,7 +101,9 @@ def test_exact_and_edt_match_a_brute_force_march(
     rng = np.random.default_rng(seed)
     occ = rng.random((8, 12)) < density
     grid = OccupancyGrid.from_masks(occ, 1.0)
-    ref = _marched(occ, u, v, th, 12.0)
+    # The casters wrap headings to [0, 2 pi); march along the same direction (sin(-pi) and
+    # sin(pi) differ in sign, which matters for a beam running along a cell boundary).
+    ref = _marched(occ, u, v, float(np.mod(th, 2 * math.pi)), 12.0)
     for rc in (ExactRayCaster(grid), EdtRayCaster(grid)):
         got = float(rc.ranges([u, v, th], [0.0], 12.0)[0, 0])
         assert got == pytest.approx(ref, abs=2e-3), rc.method
@@ -178,10 +181,20 @@ def test_edt_equals_exact_on_a_real_map() -> None:
     np.testing.assert_allclose(edt, exact, atol=1e-4)
 
 
-def test_lut_error_is_bounded_on_a_real_map() -> None:
-    grid = _basement_10cm()
-    lut = LutRayCaster(grid, RayCastOptions(theta_bins=360))
-    assert lut.theta_bins == 360 and lut.table_bytes == grid.free.sum() * 360 * 2
+@cache
+def _wean() -> OccupancyGrid:
+    return read_wean_map(shared_file("laser/cmu-wean/wean.dat.gz"))
+
+
+@pytest.mark.parametrize(
+    ("which", "bins", "max_range_agreement"), [("basement", 360, 0.9), ("wean", 180, 0.8)]
+)
+def test_lut_error_is_bounded_on_a_real_map(
+    which: str, bins: int, max_range_agreement: float
+) -> None:
+    grid = _basement_10cm() if which == "basement" else _wean()
+    lut = LutRayCaster(grid, RayCastOptions(theta_bins=bins))
+    assert lut.theta_bins == bins and lut.table_bytes == grid.free.sum() * bins * 2
     poses = _particle_queries(grid, 3000, seed=2)
     angles = np.linspace(-math.pi / 2, math.pi / 2, 61)
     max_range = 20.0
@@ -190,11 +203,38 @@ def test_lut_error_is_bounded_on_a_real_map() -> None:
     err = np.abs(fast - exact) / grid.resolution
     assert np.median(err) <= LUT_MEDIAN_MAX_CELLS
     assert np.percentile(err, 99) <= LUT_P99_MAX_CELLS
-    # Same max-range behaviour: never beyond it, and no-return beams agree almost always.
+    # Same max-range behaviour: never beyond it, and no-return beams mostly agree (a beam
+    # down a long narrow corridor may graze a wall after heading rounding: 2 degree bins on
+    # the 10 cm Wean map).
     assert fast.max() <= max_range
     at_max = exact >= max_range
     assert at_max.any()
-    assert np.mean(fast[at_max] >= max_range) > 0.9
+    assert np.mean(fast[at_max] >= max_range) > max_range_agreement
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31), bins=st.sampled_from([9, 12, 30, 100]))
+def test_lut_equals_exact_at_cell_centres_on_random_grids(seed: int, bins: int) -> None:
+    # Bin counts without a 45 degree heading: a beam from a cell centre at 45 degrees runs
+    # exactly through cell corners, where rounding decides which neighbour it touches.
+    rng = np.random.default_rng(seed)
+    occ = rng.random((9, 13)) < 0.2
+    grid = OccupancyGrid.from_masks(occ, 0.5, origin=(1.0, -2.0, 0.3))
+    lut = LutRayCaster(grid, RayCastOptions(theta_bins=bins))
+    cells = np.argwhere(~occ)
+    if len(cells) == 0:
+        return
+    xy = grid.cell_to_world(cells)
+    k = rng.integers(0, bins, len(cells))
+    poses = np.column_stack([xy, 0.3 + k * (2 * math.pi / bins)])
+    exact = ExactRayCaster(grid).ranges(poses, [0.0], 6.0)
+    fast = lut.ranges(poses, [0.0], 6.0)
+    step = math.hypot(13, 9) / 65000 * 0.5
+    np.testing.assert_allclose(fast, exact, atol=step + 1e-4)
+    # Off-centre and between bins it never exceeds max_range and never goes negative.
+    jitter = poses + rng.uniform(-0.24, 0.24, poses.shape)
+    r = lut.ranges(jitter, np.linspace(-1, 1, 5), 6.0)
+    assert (r >= 0).all() and (r <= 6.0).all()
 
 
 def test_lut_is_exact_at_cell_centres_and_bin_headings() -> None:
