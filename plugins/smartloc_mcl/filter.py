@@ -33,6 +33,7 @@ from smartloc.se2 import Pose2D, compose, wrap_angle
 from smartloc.similarity import ASF_FLOOR, agreement_ratio, angle_similarity, risf
 from smartloc.sources import Frame
 from smartloc_hough_gate.hough import HoughOptions, detect_lines
+from smartloc_mcl.kernels import endpoint_log_table, endpoint_log_weights
 from smartloc_mcl.motion import sample_odometry_motion
 from smartloc_mcl.options import MclOptions
 from smartloc_mcl.resample import (
@@ -81,8 +82,11 @@ class MonteCarloLocalizer:
             RayCastOptions(max_memory_mb=options.raycast_memory_mb),
         )
         self.field: LikelihoodField | None = None
+        self._log_table: npt.NDArray[np.float32] | None = None
+        self._log_outside = 0.0
         if options.sensor_model == "likelihood_field":
             self.field = likelihood_field(grid, options.likelihood_field)
+            self._log_table, self._log_outside = endpoint_log_table(self.field)
         free = np.argwhere(grid.free)
         if len(free) == 0:
             raise PluginError("plugin 'mcl': the map has no free cell to place samples in")
@@ -92,6 +96,10 @@ class MonteCarloLocalizer:
         self._w_fast = 0.0
         self._figures: dict[str, float] = {}
         self._best_zhat: tuple[FloatArray, FloatArray, FloatArray, float] | None = None
+        # A filter started at a known pose keeps tracking through the net's first
+        # ``samples: global`` request (the start marking is "not yet localized" before any scan
+        # was judged); from its first update on, every request is followed.
+        self._hold_global = options.initial_pose is not None
         if options.initial_pose is not None:
             self.mode: SampleMode = "tracking"
             self.particles = self._around(
@@ -142,8 +150,9 @@ class MonteCarloLocalizer:
         offset = self._laser_offset_for(scan)
         laser_poses = compose(self.particles, offset)
         polygonal = False
+        self._hold_global = False
         if self.field is not None:
-            log_w = self.field.log_likelihood(laser_poses, z, angles)
+            log_w = self._field_log_weights(laser_poses, z, angles)
             keep = np.isfinite(z) & (z > 0) & (z < o.likelihood_field.max_range)
             mean_lik = float(np.mean(np.exp(log_w / max(1, int(keep.sum())))))
             zhat = None
@@ -190,6 +199,26 @@ class MonteCarloLocalizer:
         )
         if ess < o.resample_threshold * len(self.particles):
             self._resample()
+
+    def _field_log_weights(
+        self, laser_poses: FloatArray, z: FloatArray, angles: FloatArray
+    ) -> FloatArray:
+        """Likelihood-field log weights of every laser pose (fused numba kernel)."""
+        assert self._log_table is not None
+        keep = np.isfinite(z) & (z > 0) & (z < self.options.likelihood_field.max_range)
+        a = np.asarray(angles, dtype=np.float64)[keep]
+        g = np.ascontiguousarray(self.grid.world_poses_to_grid(laser_poses))
+        return np.asarray(
+            endpoint_log_weights(
+                g,
+                np.ascontiguousarray(z[keep] / self.grid.resolution),
+                np.cos(a),
+                np.sin(a),
+                self._log_table,
+                self._log_outside,
+            ),
+            dtype=np.float64,
+        )
 
     def _log_asf(
         self,
@@ -311,6 +340,8 @@ class MonteCarloLocalizer:
     def set_sample_mode(self, mode: SampleMode) -> None:
         """Switch regime: global grows the set with uniform samples; tracking shrinks it."""
         if mode == self.mode:
+            return
+        if mode == "global" and self._hold_global:
             return
         o = self.options
         self.mode = mode

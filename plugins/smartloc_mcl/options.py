@@ -109,13 +109,18 @@ class MclOptions(BaseModel):
     )
     kld: KldOptions = Field(default_factory=KldOptions)
     estimate: Literal["max_weight", "mean"] = Field(
-        "max_weight", description="Published pose: the maximum-probability sample [S] or mean."
+        "mean",
+        description="Published pose: the weighted mean of the samples (default; measured more "
+        "accurate on the Intel log, see docs/mcl.md) or the maximum-probability sample [S].",
     )
     reliability_tolerance: float = Field(
         0.10, gt=0, description="A beam agrees when |z - ẑ| < tolerance x ẑ (fraction) [S]."
     )
     raycast_method: Literal["auto", "exact", "edt", "lut"] = Field(
-        "auto", description="Ray casting method for expected ranges (see docs/maps.md)."
+        "edt",
+        description="Ray casting method for expected ranges: edt (distance-transform "
+        "marching, nothing to precompute), lut (fastest per query, a table built at start-up), "
+        "auto (lut when it fits the memory budget), exact [G].",
     )
     raycast_memory_mb: float = Field(
         512.0, gt=0, description="Memory budget of a ray-casting lookup table, MiB."

@@ -105,6 +105,9 @@ def test_sample_modes_grow_and_shrink_the_set():
     opts = MclOptions(global_samples=800, tracking_samples=200, initial_pose=(3.0, 3.0, 0.0))
     mcl = MonteCarloLocalizer(opts, SetupContext(rng=np.random.default_rng(3), world_map=grid))
     assert len(mcl.particles) == 200
+    mcl.set_sample_mode("global")  # a known start pose is kept until a scan was judged
+    assert len(mcl.particles) == 200
+    mcl.update(_scan(grid, np.array([3.0, 3.0, 0.0]), np.random.default_rng(0)), grid)
     mcl.set_sample_mode("global")
     assert len(mcl.particles) == 800
     assert mcl.weights.sum() == pytest.approx(1.0)
