@@ -43,9 +43,7 @@ def read_image(path: str | Path) -> npt.NDArray[np.float64]:
 
     p = Path(path)
     if not p.is_file():
-        raise MapFileError.single(
-            "map image not found", file=str(path), hint="check the path (relative to the YAML)"
-        )
+        raise MapFileError.single("map image not found", file=str(path), hint="check the path")
     try:
         with Image.open(p) as im:
             im.load()
