@@ -384,6 +384,8 @@ class Runtime:
         if updated and frame.scan is not None:
             scan = frame.scan
             for part in self.localizers:
+                if any(f.part == part.name and f.kind == "localizer" for f in faults):
+                    continue  # it failed to predict: do not update a broken belief
                 self._call(
                     part, "localizer", "update", partial(part.obj.update, scan, self.world_map)
                 )
