@@ -130,6 +130,13 @@ def _progress_display(enabled: bool) -> Iterator[Callable[[ProgressInfo], None] 
     help="Farkas tableau row limit (the invariant computation is exponential at worst).",
 )
 @click.option(
+    "--max-coverability-nodes",
+    type=click.IntRange(min=1),
+    default=AnalyzeOptions().max_coverability_nodes,
+    show_default=True,
+    help="Karp-Miller node budget, used when some place has no structural bound.",
+)
+@click.option(
     "--max-paths",
     type=click.IntRange(min=0),
     default=10,
@@ -145,6 +152,7 @@ def analyze(
     time_budget: float | None,
     no_invariants: bool,
     max_invariant_rows: int,
+    max_coverability_nodes: int,
     max_paths: int,
     show_liveness: bool,
     quiet: bool,
@@ -171,6 +179,7 @@ def analyze(
         time_budget=time_budget,
         invariants=not no_invariants,
         max_invariant_rows=max_invariant_rows,
+        max_coverability_nodes=max_coverability_nodes,
         max_paths=max_paths,
     )
     with _progress_display(not quiet and fmt == "text") as progress:

@@ -119,3 +119,38 @@ def test_help_has_an_example() -> None:
     result = CliRunner().invoke(main, ["analyze", "--help"])
     assert result.exit_code == 0
     assert "smartloc analyze" in result.stdout and "--format" in result.stdout
+
+
+INHIBITED = """\
+format: 1
+name: inhibited
+places:
+  - {id: ready, tokens: 1}
+  - {id: queue}
+transitions:
+  - {id: submit, in: [ready], out: [ready, queue]}
+  - {id: idle_check, read: [ready], inhibit: {queue: 1}}
+"""
+
+
+def test_coverability_budget_then_state_budget(tmp_path: Path) -> None:
+    # "queue" is tested by an inhibitor arc, so Karp-Miller may not accelerate it and never
+    # ends; its budget stops it, then the state budget stops the growing exploration.
+    result = CliRunner().invoke(
+        main,
+        [
+            "analyze",
+            _write(tmp_path, INHIBITED),
+            "--max-coverability-nodes",
+            "50",
+            "--max-states",
+            "100",
+            "--format",
+            "json",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["complete"] is False and data["stop_reason"] == "max_states"
+    assert data["states"] == 100 and data["max_tokens_place"] >= 99
+    assert any("Karp-Miller stopped (max_nodes)" in n for n in data["notes"])
