@@ -131,3 +131,87 @@ def test_check_estimate_accepts_exactly_the_well_formed(
     c = np.asarray(out.covariance)
     assert c.shape == (3, 3) and np.all(np.isfinite(c)) and np.all(np.diag(c) >= 0)
     assert math.isfinite(out.figures["f"])
+
+
+class _Chaos:
+    """A localizer that fails (raises, NaN pose, wrong covariance shape) on chosen cycles."""
+
+    def __init__(self, plan: list[str]) -> None:
+        self.plan = plan
+        self.k = -1
+
+    def predict(self, motion: Pose2D, frame: Any) -> None:
+        self.k += 1
+        if self.plan[self.k] == "raise":
+            raise RuntimeError("chaos")
+
+    def update(self, scan: Any, world_map: Any) -> None:
+        pass
+
+    def estimate(self) -> Estimate:
+        mode = self.plan[self.k]
+        if mode == "nan":
+            return Estimate(Pose2D(math.nan, 0, 0), np.eye(3))
+        if mode == "shape":
+            return Estimate(Pose2D(0, 0, 0), np.eye(4))
+        rel = 0.9 if mode == "good" else 0.1
+        return Estimate(
+            Pose2D(float(self.k), 0, 0), np.eye(3), figures={"v_s_mm2": 1e6, "reliability": rel}
+        )
+
+    def set_sample_mode(self, mode: str) -> None:
+        pass
+
+    def anchor(self, pose: Pose2D, covariance: Any) -> None:
+        pass
+
+
+@settings(
+    max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    plan=st.lists(
+        st.sampled_from(["good", "bad", "raise", "nan", "shape"]), min_size=1, max_size=15
+    )
+)
+def test_plugin_faults_never_stop_the_run_and_the_record_conforms(plan: list[str]) -> None:
+    from pydantic import BaseModel
+
+    from smartloc import hookimpl
+    from smartloc.hookspecs import LocalizerSpec, NoOptions
+    from smartloc.sources import frames_in_memory
+
+    class Plugin:
+        @hookimpl
+        def smartloc_localizers(self) -> list[LocalizerSpec[BaseModel]]:
+            return [LocalizerSpec("chaos", NoOptions, lambda o, c: _Chaos(plan))]
+
+    registry = build_registry(extra=[("chaos", Plugin())])
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        config = {
+            "format": 1,
+            "net": "smart_localization",
+            "source": {"plugin": "recorded", "options": {"path": "unused.jsonl"}},
+            "localizers": [{"plugin": "chaos"}, {"plugin": "dead_reckoning"}],
+            "monitors": [{"plugin": "smart_monitors"}],
+            "behaviours": BEHAVIOURS,
+        }
+        (folder / "robot.yaml").write_text(yaml.safe_dump(config))
+        loaded = load_config(folder / "robot.yaml", registry)
+        runtime = Runtime(loaded, registry)
+        frames = frames_in_memory(
+            [Frame(float(i), Pose2D(0.1 * i, 0, 0)) for i in range(len(plan))]
+        )
+        with RunWriter(folder / "run.jsonl") as writer:
+            result = runtime.run(frames, writer=writer, keep_records=True)
+        assert result.cycles == len(plan)
+        for mode, record in zip(plan, result.records, strict=True):
+            failed = mode in ("raise", "nan", "shape")
+            assert ("LocalizerFault" in record.events) == failed
+            if failed:
+                assert "P1" not in record.marking  # routed away from success
+                assert record.pose_source != "localizer"
+        net_path = find_bundled_net("smart_localization")
+        assert net_path is not None
+        assert conform_run(read_run(folder / "run.jsonl"), load_net(net_path)).ok
