@@ -1,0 +1,74 @@
+"""``smartloc bench reach``: JSON shape, oracle checks and exit status on small models.
+
+No timing is asserted here: speed is measured by running the benchmark itself.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from click.testing import CliRunner
+
+from smartloc.bench.reach import ReachBenchOptions, run_reach_bench
+from smartloc.cli import main
+from tests.conftest import shared_file
+
+
+def _pnml_dir() -> Path:
+    return shared_file("pnml/expected.csv").parent
+
+
+def test_small_run_checks_counts_against_the_oracle_and_snakes() -> None:
+    result = run_reach_bench(
+        ReachBenchOptions(
+            pnml_dir=_pnml_dir(),
+            models=("ERK-PT-000001", "Eratosthenes-PT-010"),
+            snakes_models=("ERK-PT-000001",),
+            repeat=1,
+        )
+    )
+    assert result["name"] == "reach"
+    models = result["results"]["models"]
+    assert set(models) == {"ERK-PT-000001", "Eratosthenes-PT-010"}
+    erk = models["ERK-PT-000001"]
+    assert (erk["states"], erk["edges"], erk["exact"]) == (13, 30, True)
+    assert erk["bytes_per_state"] == 16.0 and erk["bytes_per_edge"] == 12.0
+    assert models["Eratosthenes-PT-010"]["states"] == 32
+    snakes = result["results"]["snakes"]["ERK-PT-000001"]
+    assert snakes["states"] == 13 and snakes["same_states"] is True and snakes["ratio"] > 0
+    bars = result["results"]["bars"]
+    assert bars["exact_ok"] is True
+    # The issue's bars are only judged on the models they are about.
+    assert "philosophers10_ok" not in bars and "sharedmemory10_ok" not in bars
+
+
+def test_command_json_is_pure_and_exit_status_follows_the_bars() -> None:
+    result = CliRunner().invoke(
+        main,
+        [
+            "bench",
+            "reach",
+            "--pnml-dir",
+            str(_pnml_dir()),
+            "--model",
+            "ERK-PT-000001",
+            "--no-snakes",
+            "--repeat",
+            "1",
+            "--format",
+            "json",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["params"]["snakes_models"] == []
+    assert data["results"]["snakes"] == {}
+
+
+def test_missing_model_is_a_user_error(tmp_path: Path) -> None:
+    result = CliRunner().invoke(
+        main, ["bench", "reach", "--pnml-dir", str(tmp_path), "--no-snakes", "--repeat", "1"]
+    )
+    assert result.exit_code == 2
+    assert "not found" in result.stderr
