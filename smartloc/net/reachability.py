@@ -56,6 +56,7 @@ __all__ = [
 DEFAULT_GROWTH_BITS: int = 4
 
 _MAX_FIELD_BITS = 63
+_MAX_STATES = 2**31 - 1
 _WORD_BITS = 64
 
 IntArray = npt.NDArray[np.int64]
@@ -543,7 +544,8 @@ def _run(
     ovf_limit = layout.field_max[None, :] - cnet.change
     ovf_ptr, ovf_place, ovf_val = _csr(ovf_limit, grows)
     delta = _delta(cnet, layout)
-    cap_states = max_states if max_states is not None else np.iinfo(np.int64).max
+    # Edge arrays hold state numbers as int32: never more states than that.
+    cap_states = min(max_states or _MAX_STATES, _MAX_STATES)
     first_cap = int(min(cap_states + n_tr, 1 << 14))
     buf = _Buffers.start(layout.pack(cnet.initial), first_cap, max(16, first_cap * 4))
     chunk = 1024
