@@ -147,7 +147,7 @@ def _check_closure(i: int, tr: Transition, capacity: dict[str, int | None]) -> l
     if not (tr.inputs or tr.read or tr.inhibit):
         message = (
             f"immediate transition {tr.id!r} is always enabled: with no input, read or"
-            " inhibitor arc it would fire forever in the closure"
+            " inhibitor arc it fires forever in the closure"
         )
         hint = "give it an `event`, or an `in`, `read` or `inhibit` arc that guards it"
         path: tuple[str | int, ...] = ("transitions", i, "id")

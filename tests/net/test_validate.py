@@ -200,7 +200,7 @@ def test_python_built_net_is_checked() -> None:
 # forever" mean: every transition check_net calls dead is never enabled, and every immediate
 # transition it calls always enabled / unchanged-marking livelocks the engine's closure.
 
-from hypothesis import given, settings  # noqa: E402
+from hypothesis import assume, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 from smartloc.errors import LivelockError  # noqa: E402
@@ -211,7 +211,7 @@ PLACES = ("A", "B", "C")
 
 
 @st.composite
-def one_transition_nets(draw: st.DrawFn) -> Net:
+def one_transition_nets(draw: st.DrawFn, events: tuple[str | None, ...] = (None, "E")) -> Net:
     arcs = {
         key: draw(st.dictionaries(st.sampled_from(PLACES), st.integers(1, 3), max_size=3))
         for key in ("in", "out", "read", "inhibit")
@@ -222,7 +222,7 @@ def one_transition_nets(draw: st.DrawFn) -> Net:
         if draw(st.booleans()):
             place["capacity"] = draw(st.integers(1, 3))
         places.append(place)
-    event = draw(st.sampled_from([None, "E"]))
+    event = draw(st.sampled_from(events))
     return Net.model_validate(
         {"format": 1, "places": places, "transitions": [{"id": "t", "event": event, **arcs}]}
     )
@@ -234,35 +234,50 @@ markings = st.lists(st.integers(0, 4), min_size=3, max_size=3)
 @settings(max_examples=300, deadline=None)
 @given(one_transition_nets(), st.lists(markings, min_size=1, max_size=20))
 def test_dead_transitions_are_never_enabled(net: Net, ms: list[list[int]]) -> None:
-    dead = [d for d in check_net(net) if "can never fire" in d.message]
-    if not dead:
-        return
+    assume(any("can never fire" in d.message for d in check_net(net)))
     cnet = compile_net(net)
     for m in ms:
         assert not engine.is_enabled(cnet, m, "t")
 
 
-@settings(max_examples=300, deadline=None)
-@given(one_transition_nets(), markings)
-def test_closure_problems_livelock_the_engine(net: Net, m: list[int]) -> None:
-    flagged = [d for d in check_net(net) if "fire forever" in d.message]
+@st.composite
+def self_sustaining(draw: st.DrawFn) -> tuple[Net, list[int]]:
+    """A lone immediate transition that loses no tokens, and a marking enabling it."""
+    weights = st.integers(1, 2)
+    inputs = draw(st.dictionaries(st.sampled_from(PLACES), weights, max_size=2))
+    extra = draw(st.dictionaries(st.sampled_from(PLACES), weights, max_size=2))
+    outputs = {p: inputs.get(p, 0) + extra.get(p, 0) for p in PLACES if p in inputs or p in extra}
+    read = draw(st.dictionaries(st.sampled_from(PLACES), weights, max_size=2))
+    calm = [p for p in PLACES if p not in extra]  # places whose tokens never change
+    need = {p: max(inputs.get(p, 0), read.get(p, 0)) for p in PLACES}
+    inhibit = {p: need[p] + draw(st.integers(1, 2)) for p in calm if draw(st.booleans())}
+    marking = [need[p] + (0 if p in inhibit else draw(st.integers(0, 1))) for p in PLACES]
+    places = [
+        {"id": p, **({"capacity": marking[i] + 1} if p in calm and draw(st.booleans()) else {})}
+        for i, p in enumerate(PLACES)
+    ]
+    transition = {"id": "t", "in": inputs, "out": outputs, "read": read, "inhibit": inhibit}
+    net = Net.model_validate({"format": 1, "places": places, "transitions": [transition]})
+    return net, marking
+
+
+@settings(max_examples=200, deadline=None)
+@given(self_sustaining())
+def test_self_sustaining_transitions_are_refused_and_livelock(case: tuple[Net, list[int]]) -> None:
+    net, marking = case
+    assert any("fires forever" in d.message for d in check_net(net))
     cnet = compile_net(net)
-    capped = [min(n, c) for n, c in zip(m, cnet.capacity, strict=True)]
-    if flagged and engine.is_enabled(cnet, capped, "t"):
-        try:
-            engine.close(cnet, capped, bound=50)
-        except LivelockError as exc:
-            assert exc.cycle == ("t",)
-        else:
-            raise AssertionError("check_net said it fires forever, but the closure ended")
+    assert engine.is_enabled(cnet, marking, "t")
+    with pytest.raises(LivelockError) as info:
+        engine.close(cnet, marking, bound=50)
+    assert info.value.cycle == ("t",)
 
 
-@settings(max_examples=300, deadline=None)
-@given(one_transition_nets(), markings)
+@settings(max_examples=100, deadline=None)
+@given(one_transition_nets(events=(None,)), markings)
 def test_accepted_immediate_transition_closure_ends(net: Net, m: list[int]) -> None:
     """Conversely: a lone immediate transition that check_net accepts never livelocks."""
-    if net.transitions[0].event is not None or check_net(net):
-        return
+    assume(not check_net(net))
     cnet = compile_net(net)
     capped = [min(n, c) for n, c in zip(m, cnet.capacity, strict=True)]
     engine.close(cnet, capped, bound=50)
