@@ -10,10 +10,13 @@ MCL) can call :func:`detect_lines` directly.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from smartloc.hookspecs import CycleView, MonitorOutput, MonitorSpec, SetupContext, hookimpl
-from smartloc_hough_gate.hough import HoughLine, HoughOptions, HoughResult, detect_lines
+from smartloc_hough_gate.options import HoughOptions
+
+if TYPE_CHECKING:
+    from smartloc_hough_gate.hough import HoughLine, HoughResult, detect_lines
 
 __all__ = [
     "PRODUCT_KEY",
@@ -25,6 +28,16 @@ __all__ = [
     "smartloc_monitors",
 ]
 
+
+def __getattr__(name: str) -> Any:
+    """``HoughLine``, ``HoughResult`` and ``detect_lines`` load the numba kernels on first use."""
+    if name in ("HoughLine", "HoughResult", "detect_lines"):
+        from smartloc_hough_gate import hough
+
+        return getattr(hough, name)
+    raise AttributeError(f"module 'smartloc_hough_gate' has no attribute {name!r}")
+
+
 #: Key of the shared features in ``CycleView.products``.
 PRODUCT_KEY = "hough_gate.lines"
 
@@ -33,14 +46,17 @@ class HoughGate:
     """Raises Polygonal / NotPolygonal from the cycle's scan."""
 
     def __init__(self, options: HoughOptions) -> None:
+        from smartloc_hough_gate.hough import detect_lines
+
         self.options = options
+        self._detect = detect_lines
 
     def evaluate(self, view: CycleView) -> MonitorOutput:
         """Detect features; no event when the cycle has no scan."""
         scan = view.frame.scan
         if scan is None:
             return MonitorOutput()
-        result = detect_lines(scan, self.options)
+        result: HoughResult = self._detect(scan, self.options)
         view.products[PRODUCT_KEY] = result
         return MonitorOutput(
             events=("Polygonal",) if result.polygonal else ("NotPolygonal",),
