@@ -23,9 +23,13 @@ All kernels run on one core (numba, ``parallel=False``).
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
 import time
+import warnings
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
@@ -78,6 +82,11 @@ class RayCastOptions(BaseModel):
     )
     min_auto_bins: int = Field(
         360, ge=8, description="auto: the fewest headings for which the table is chosen."
+    )
+    cache_dir: Path | None = Field(
+        None,
+        description="Lookup table: folder where built tables are kept and reused, keyed by a "
+        "hash of the blocked cells and the table parameters; None builds every time.",
     )
 
 
@@ -215,6 +224,42 @@ def _lut_bins(n_free: int, options: RayCastOptions) -> int:
     return int(min(720, budget // max(1, n_free * 2)))
 
 
+#: Bump when the table's content for the same inputs changes (kernel or fixed-point format).
+_LUT_FORMAT = 1
+
+
+def _cache_name(blocked: npt.NDArray[np.uint8], bins: int, max_cells: float) -> str:
+    h = hashlib.sha256()
+    h.update(f"lut{_LUT_FORMAT}:{blocked.shape}:{bins}:{max_cells!r}:".encode())
+    h.update(np.ascontiguousarray(blocked).tobytes())
+    return f"lut-{h.hexdigest()[:40]}.npy"
+
+
+def _load_cached_table(path: Path, shape: tuple[int, int]) -> npt.NDArray[np.uint16] | None:
+    """The cached table, or None when absent or not the expected array (then it is rebuilt)."""
+    if not path.is_file():
+        return None
+    try:
+        table = np.load(path, allow_pickle=False)
+    except (OSError, ValueError):
+        return None
+    if table.dtype != np.uint16 or table.shape != shape:
+        return None
+    return np.ascontiguousarray(table)
+
+
+def _store_cached_table(path: Path, table: npt.NDArray[np.uint16]) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(tmp, "wb") as fh:
+            np.save(fh, table, allow_pickle=False)
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        warnings.warn(f"lookup table not cached in {path.parent}: {exc}", stacklevel=3)
+
+
 @dataclass(frozen=True, eq=False)
 class LutRayCaster:
     """Ranges read from a precomputed (free cell x heading bin) table of uint16 ranges."""
@@ -231,6 +276,7 @@ class LutRayCaster:
     bin_cos: F64 = field(init=False, repr=False)
     bin_sin: F64 = field(init=False, repr=False)
     build_seconds: float = field(init=False)
+    loaded_from_cache: bool = field(init=False)
 
     def __post_init__(self) -> None:
         t0 = time.perf_counter()
@@ -248,7 +294,18 @@ class LutRayCaster:
         else:
             max_cells = min(diag_cells, self.options.lut_max_range / self.grid.resolution)
         units_per_cell = (kernels.LUT_NO_HIT - 2) / max_cells
-        table = kernels.lut_build(edt.blocked, edt.distance, free, bins, max_cells, units_per_cell)
+        cache_file = None
+        table = None
+        if self.options.cache_dir is not None:
+            cache_file = self.options.cache_dir / _cache_name(edt.blocked, bins, max_cells)
+            table = _load_cached_table(cache_file, (len(free), bins))
+        object.__setattr__(self, "loaded_from_cache", table is not None)
+        if table is None:
+            table = kernels.lut_build(
+                edt.blocked, edt.distance, free, bins, max_cells, units_per_cell
+            )
+            if cache_file is not None:
+                _store_cached_table(cache_file, table)
         index = np.full(self.grid.shape, -1, dtype=np.int32)
         index[free[:, 0], free[:, 1]] = np.arange(len(free), dtype=np.int32)
         k = 2.0 * np.pi * np.arange(bins) / bins

@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import math
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -252,3 +253,24 @@ def test_lut_is_exact_at_cell_centres_and_bin_headings() -> None:
     # Fixed-point storage: (diagonal / 65533) cells of rounding.
     step = math.hypot(grid.width, grid.height) / 65000 * grid.resolution
     np.testing.assert_allclose(fast, exact, atol=step + 1e-4)
+
+
+def test_lut_cache_reuses_and_rebuilds(tmp_path: Path) -> None:
+    grid = _wall_grid()
+    opts = RayCastOptions(theta_bins=32, cache_dir=tmp_path / "cache")
+    first = LutRayCaster(grid, opts)
+    assert not first.loaded_from_cache
+    files = list((tmp_path / "cache").glob("lut-*.npy"))
+    assert len(files) == 1
+    second = LutRayCaster(grid, opts)
+    assert second.loaded_from_cache
+    np.testing.assert_array_equal(second.table, first.table)
+    # Another map (or another bin count) gets its own table.
+    other = OccupancyGrid.from_masks(np.eye(20, dtype=bool), 0.1)
+    assert not LutRayCaster(other, opts).loaded_from_cache
+    assert len(list((tmp_path / "cache").glob("lut-*.npy"))) == 2
+    # A damaged file is rebuilt, not trusted.
+    files[0].write_bytes(b"not a table")
+    again = LutRayCaster(grid, opts)
+    assert not again.loaded_from_cache
+    np.testing.assert_array_equal(again.table, first.table)
