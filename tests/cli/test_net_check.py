@@ -198,3 +198,16 @@ def test_check_an_empty_folder(tmp_path: Path) -> None:
     code, out, _ = run("check", str(tmp_path))
     assert code == 2
     assert "no net files in this folder" in out
+
+
+def test_show_pnml_matches_yaml(tmp_path: Path) -> None:
+    from smartloc.net.io import save_net
+
+    pnml = save_net(load_net_yaml(VALID), tmp_path / "valid_full.pnml")
+    _, from_yaml, _ = run("show", str(VALID), "--format", "json")
+    code, from_pnml, _ = run("show", str(pnml), "--format", "json")
+    assert code == 0
+    a, b = json.loads(from_yaml), json.loads(from_pnml)
+    a.pop("file")
+    b.pop("file")
+    assert a == b
