@@ -200,3 +200,16 @@ def test_random_plain_nets_match_snakes_state_graph(cnet: CompiledNet) -> None:
         return
     event("bounded")
     assert graph_sets(g)[0] == snakes_markings(cnet)
+
+
+def test_degenerate_nets() -> None:
+    empty = explore(make_net([], []))
+    assert (empty.n_states, empty.n_edges, empty.markings.shape) == (1, 0, (1, 0))
+    # A transition with no arcs is always enabled: one state with a self-loop.
+    source_free = explore(make_net([], [{"id": "t"}]))
+    assert (source_free.n_states, source_free.n_edges) == (1, 1)
+    assert source_free.edge_dst.tolist() == [0]
+    # Seventy tokens drained one by one: a 7-bit field, int8 markings.
+    drain = explore(make_net([{"id": "a", "tokens": 70}], [{"id": "t", "in": {"a": 1}}]))
+    assert drain.n_states == 71 and drain.max_tokens_place == 70
+    assert drain.markings.dtype == np.int8 and int(drain.layout.bits[0]) == 7
