@@ -553,8 +553,9 @@ class Runtime:
         t0 = time.perf_counter()
         frames: Iterator[Frame] = source.frames()
         try:
-            for frame in frames:
-                if steps is not None and n >= steps:
+            while steps is None or n < steps:
+                frame = next(frames, None)  # no frame is taken past the last step
+                if frame is None:
                     break
                 record = self.step(frame)
                 n += 1
