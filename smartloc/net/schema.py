@@ -20,8 +20,9 @@ from smartloc.net.model import ARC_KINDS, Net
 
 __all__ = ["SCHEMA_DIALECT", "net_json_schema", "net_json_schema_text"]
 
-#: The JSON Schema dialect of the generated schema.
-SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
+#: The JSON Schema dialect of the generated schema: draft 7, the newest one the YAML language
+#: server (VS Code, ...) fully supports.
+SCHEMA_DIALECT = "http://json-schema.org/draft-07/schema#"
 
 _ARC_WORDS = {
     "in": "Input arcs: firing consumes `weight` tokens from each place.",
@@ -53,8 +54,20 @@ def _first_paragraph(defn: dict[str, Any]) -> None:
         defn["description"] = text.split("\n\n")[0].replace("\n", " ")
 
 
+def _draft7_refs(node: Any) -> Any:
+    """Point ``$ref`` at ``#/definitions/...`` (draft 7) instead of ``#/$defs/...``."""
+    if isinstance(node, dict):
+        return {
+            k: (v.replace("#/$defs/", "#/definitions/") if k == "$ref" else _draft7_refs(v))
+            for k, v in node.items()
+        }
+    if isinstance(node, list):
+        return [_draft7_refs(v) for v in node]
+    return node
+
+
 def net_json_schema() -> dict[str, Any]:
-    """The JSON Schema (draft 2020-12) of a net file.
+    """The JSON Schema (draft 7) of a net file.
 
     Returns:
         The schema as a JSON-ready mapping.
@@ -71,9 +84,10 @@ def net_json_schema() -> dict[str, Any]:
     for _, key in ARC_KINDS:
         transition[key] = {"title": transition[key].get("title", key), **_arc_schema(key)}
     schema["properties"]["format"]["description"] = "File format version; must be 1."
+    schema["definitions"] = schema.pop("$defs")
     return {
         "$schema": SCHEMA_DIALECT,
-        **schema,
+        **_draft7_refs(schema),
         "title": "smartloc behaviour net",
     }
 

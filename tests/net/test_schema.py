@@ -18,10 +18,10 @@ COMMITTED = REPO / "docs" / "net.schema.json"
 
 
 @functools.cache
-def validator() -> jsonschema.Draft202012Validator:
+def validator() -> jsonschema.Draft7Validator:
     schema = net_json_schema()
-    jsonschema.Draft202012Validator.check_schema(schema)
-    return jsonschema.Draft202012Validator(schema)
+    jsonschema.Draft7Validator.check_schema(schema)
+    return jsonschema.Draft7Validator(schema)
 
 
 def test_committed_schema_is_current() -> None:
@@ -82,9 +82,9 @@ def test_both_arc_forms_in_schema() -> None:
 
 
 def test_descriptions_carry_units() -> None:
-    place = net_json_schema()["$defs"]["Place"]["properties"]
+    place = net_json_schema()["definitions"]["Place"]["properties"]
     assert "count" in place["tokens"]["description"]
-    transition = net_json_schema()["$defs"]["Transition"]["properties"]
+    transition = net_json_schema()["definitions"]["Transition"]["properties"]
     assert "tokens, >= 1" in transition["in"]["description"]
 
 
