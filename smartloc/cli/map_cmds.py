@@ -18,6 +18,7 @@ MAP_COMMANDS: dict[str, str] = {
     "info": "smartloc.cli.map_cmds:info",
     "convert": "smartloc.cli.map_cmds:convert",
     "from-log": "smartloc.cli.map_cmds:from_log",
+    "build": "smartloc.cli.map_build:build",
 }
 
 _RESOLUTION = click.option(

@@ -54,6 +54,13 @@ class HimmOptions(BaseModel):
     gro_neighbour_weight: float = Field(0.5, ge=0, description="GRO weight of neighbours [R].")
     occupied_above: int = Field(0, description="modified: occupied iff CV > this [G].")
     occupied_at_least: int = Field(8, ge=1, description="original: occupied iff CV >= this [G].")
+    hit_offset_cells: float = Field(
+        0.5,
+        ge=0,
+        description="The hit cell is taken this many cells beyond the measured range, so a "
+        "surface on a cell border lands in the obstacle cell and ray casting into the map is "
+        "unbiased on average (cells) [G].",
+    )
     free_range_limit: float = Field(
         20.0, gt=0, description="No-return beams clear cells up to this range, metres [G]."
     )
@@ -150,7 +157,8 @@ class HimmGrid:
         usable = np.isfinite(r) & (r > 0.0)
         r, a = r[usable], a[usable]
         hit = r < max_range
-        reach = np.where(hit, r, np.minimum(max_range, self.options.free_range_limit))
+        extra = self.options.hit_offset_cells * self.options.resolution
+        reach = np.where(hit, r + extra, np.minimum(max_range, self.options.free_range_limit))
         heading = pose[2] + a
         ends = pose[:2] + np.stack([reach * np.cos(heading), reach * np.sin(heading)], axis=-1)
         self._grow_to(np.vstack([ends, pose[None, :2]]))
@@ -178,12 +186,39 @@ class HimmGrid:
             )
         self.scans_integrated += 1
 
-    def occupied_mask(self) -> npt.NDArray[np.bool_]:
-        """``(H, W)`` True where the decision rule calls the cell occupied."""
+    def _decide(
+        self, cv: npt.NDArray[np.int32], seen: npt.NDArray[np.bool_]
+    ) -> npt.NDArray[np.bool_]:
         o = self.options
         if o.method == "modified":
-            return np.asarray(self._seen & (self._cv > o.occupied_above))
-        return np.asarray(self._seen & (self._cv >= o.occupied_at_least))
+            return np.asarray(seen & (cv > o.occupied_above))
+        return np.asarray(seen & (cv >= o.occupied_at_least))
+
+    def occupied_mask(self) -> npt.NDArray[np.bool_]:
+        """``(H, W)`` True where the decision rule calls the cell occupied."""
+        return self._decide(self._cv, self._seen)
+
+    def window(self, centre: npt.ArrayLike, half_size: float) -> OccupancyGrid:
+        """The occupied cells within ``half_size`` metres of ``centre``, as a small grid.
+
+        Cells outside the accumulated extent are free; the window is the local reference map
+        scan registration ray-casts into.
+        """
+        res = self.options.resolution
+        c = np.asarray(centre, dtype=np.float64)[:2]
+        n = int(np.ceil(half_size / res))
+        col0 = int(np.floor((c[0] - self._origin[0]) / res)) - n
+        row0 = int(np.floor((c[1] - self._origin[1]) / res)) - n
+        occ = np.zeros((2 * n, 2 * n), dtype=bool)
+        h, w = self._cv.shape
+        r_lo, r_hi = max(row0, 0), min(row0 + 2 * n, h)
+        c_lo, c_hi = max(col0, 0), min(col0 + 2 * n, w)
+        if r_lo < r_hi and c_lo < c_hi:
+            occ[r_lo - row0 : r_hi - row0, c_lo - col0 : c_hi - col0] = self._decide(
+                self._cv[r_lo:r_hi, c_lo:c_hi], self._seen[r_lo:r_hi, c_lo:c_hi]
+            )
+        origin = (self._origin[0] + col0 * res, self._origin[1] + row0 * res, 0.0)
+        return OccupancyGrid.from_masks(occ, res, origin)
 
     def to_occupancy_grid(self) -> OccupancyGrid:
         """A trinary snapshot: occupied (100), free (0) or unknown (−1) per the decision rule."""

@@ -1,0 +1,226 @@
+"""Scan registration by the range-image gradient method over 27 candidate poses (seed 001).
+
+[S outline, G details — ALGORITHMS II.3] Around the odometry prediction ``x_c`` the 3x3x3 grid
+``x_c + (iΔx, jΔy, kΔθ)``, ``i, j, k ∈ {-1, 0, 1}`` is evaluated: each candidate's certainty is
+the similarity of the scan to the range image ray-cast at it in the *local reference map* (the
+map of all earlier registered scans around the robot, so a revisited place is registered
+against its earlier scans). The best candidate becomes the new centre; when the centre is
+already the best, the steps are halved. The search stops when the steps fall below
+``(min_step_xy, min_step_theta)`` or after ``max_iterations``. A scan whose best certainty stays
+below ``threshold`` is discarded.
+
+The search maximises RISF (:func:`smartloc.similarity.risf`), times ASF
+(:func:`smartloc.similarity.angle_similarity`) when line features are given (the Hough gate
+said the surroundings are polygonal); the acceptance test compares RISF alone with the
+threshold [G: τ_reg is on the RISF scale].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from pydantic import BaseModel, ConfigDict, Field
+
+from smartloc.io.records import LaserScan
+from smartloc.maps.grid import OccupancyGrid
+from smartloc.maps.raycast import ExactRayCaster, RayCastOptions
+from smartloc.se2 import compose, wrap_angle
+from smartloc.similarity import LineFeature, angle_similarity, risf
+
+__all__ = [
+    "CANDIDATE_OFFSETS",
+    "LineExtractor",
+    "RegistrationOptions",
+    "RegistrationResult",
+    "register_scan",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: The 27 unit offsets (i, j, k) of the candidate grid, the centre first.
+CANDIDATE_OFFSETS: npt.NDArray[np.float64] = np.array(
+    sorted(
+        ((i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)),
+        key=lambda o: (o != (0, 0, 0), o),
+    ),
+    dtype=np.float64,
+)
+
+#: Line features of an expected range image: ``(ranges, angles, max_range) -> lines``.
+LineExtractor = Callable[[FloatArray, FloatArray, float], Sequence[LineFeature]]
+
+
+class RegistrationOptions(BaseModel):
+    """Constants of the 27-candidate search (defaults from ALGORITHMS II.3)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    step_xy: float = Field(0.10, gt=0, description="Initial Δx = Δy, metres [G].")
+    step_theta_deg: float = Field(2.0, gt=0, description="Initial Δθ, degrees [G].")
+    min_step_xy: float = Field(0.01, gt=0, description="Stop below this Δx, metres [G].")
+    min_step_theta_deg: float = Field(0.25, gt=0, description="Stop below this Δθ, deg [G].")
+    max_iterations: int = Field(30, ge=1, description="Most candidate evaluations rounds [G].")
+    threshold: float = Field(
+        0.5, ge=0, le=1, description="Discard the scan when its certainty stays below [G]."
+    )
+    beams: int = Field(90, ge=4, description="Beams compared per candidate (subsampled) [G].")
+    sigma0: float = Field(0.03, gt=0, description="RISF base tolerance, metres [G].")
+    sigma_per_metre: float = Field(0.05, ge=0, description="RISF tolerance growth [G].")
+    skip_unmapped: bool = Field(
+        True,
+        description="Compare only beams the reference map can explain (its expected range is "
+        "below max range); the local map is partial while it is being built [G].",
+    )
+    min_beams: int = Field(
+        10, ge=1, description="A candidate comparing fewer beams gets certainty 0 [G]."
+    )
+    asf_sigma_deg: float = Field(2.0, gt=0, description="ASF angle tolerance, degrees [G].")
+    max_range: float | None = Field(
+        None, gt=0, description="Compare beams only up to this range, metres (None: sensor's)."
+    )
+
+
+@dataclass(frozen=True)
+class RegistrationResult:
+    """Outcome of registering one scan.
+
+    Attributes:
+        pose: The registered robot pose ``x*`` (map frame).
+        certainty: RISF at ``x*``, in [0, 1] (the acceptance test; ASF only steers the search).
+        iterations: Rounds of 27 candidates evaluated.
+        accepted: ``certainty >= threshold``.
+        feature_matching: Whether ASF was part of the certainty.
+        beams_compared: Beams that entered RISF at ``x*``.
+    """
+
+    pose: tuple[float, float, float]
+    certainty: float
+    iterations: int
+    accepted: bool
+    feature_matching: bool
+    beams_compared: int
+
+
+@dataclass(frozen=True)
+class _TurnedLine:
+    """A reference line seen from a pose turned by ``turn`` radians."""
+
+    line: LineFeature
+    turn: float
+
+    @property
+    def theta(self) -> float:
+        return float(self.line.theta + self.turn)
+
+    @property
+    def votes(self) -> int:
+        return int(self.line.votes)
+
+
+def _subset(n: int, wanted: int) -> npt.NDArray[np.int64]:
+    if wanted >= n:
+        return np.arange(n, dtype=np.int64)
+    return np.unique(np.round(np.linspace(0, n - 1, wanted)).astype(np.int64))
+
+
+def register_scan(
+    scan: LaserScan,
+    predicted: npt.ArrayLike,
+    reference: OccupancyGrid,
+    options: RegistrationOptions | None = None,
+    *,
+    laser_offset: npt.ArrayLike = (0.0, 0.0, 0.0),
+    scan_lines: Sequence[LineFeature] = (),
+    line_extractor: LineExtractor | None = None,
+) -> RegistrationResult:
+    """Register a scan against the local reference map, starting at the predicted pose.
+
+    Args:
+        scan: The scan to register.
+        predicted: The odometry-predicted robot pose (previous registered pose ⊕ motion).
+        reference: The local reference map (occupied cells of earlier registered scans).
+        options: Search constants.
+        laser_offset: The laser's pose on the robot.
+        scan_lines: Line features of the scan; with ``line_extractor`` they add ASF.
+        line_extractor: Extracts line features from an expected range image.
+
+    Returns:
+        The registered pose, its certainty and whether the scan is accepted.
+    """
+    o = options or RegistrationOptions()
+    idx = _subset(scan.n_beams, o.beams)
+    z = np.asarray(scan.ranges[idx], dtype=np.float64)
+    angles = np.asarray(scan.angles[idx], dtype=np.float64)
+    max_range = float(min(scan.max_range, o.max_range or scan.max_range))
+    z = np.where(z > max_range, max_range, z)
+    caster = ExactRayCaster(reference, RayCastOptions(unknown_is_occupied=False))
+    offset = np.asarray(laser_offset, dtype=np.float64)
+    use_features = bool(scan_lines) and line_extractor is not None
+    sigma_theta = math.radians(o.asf_sigma_deg)
+    centre = np.asarray(predicted, dtype=np.float64).copy()
+    reference_lines: Sequence[LineFeature] = ()
+    if use_features and line_extractor is not None:
+        # Line directions in the laser frame depend on the heading only (a translation moves
+        # their rho, not their theta): extract the reference lines once, at the prediction,
+        # and turn them by each candidate's heading difference.
+        all_angles = np.asarray(scan.angles, dtype=np.float64)
+        zhat0 = caster.ranges(compose(centre, offset)[None, :], all_angles, max_range)[0]
+        reference_lines = line_extractor(np.asarray(zhat0, dtype=np.float64), all_angles, max_range)
+    theta0 = float(centre[2])
+
+    def certainty(candidates: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        lasers = compose(candidates, offset)
+        zhat = caster.ranges(lasers, angles, max_range)
+        sim, count = risf(
+            z,
+            zhat,
+            max_range,
+            sigma0=o.sigma0,
+            sigma_per_metre=o.sigma_per_metre,
+            skip_unmapped=o.skip_unmapped,
+        )
+        sim = np.where(count >= o.min_beams, sim, 0.0)
+        score = sim
+        if use_features:
+            asf = np.array(
+                [
+                    angle_similarity(
+                        scan_lines,
+                        [_TurnedLine(ln, theta0 - float(c[2])) for ln in reference_lines],
+                        sigma_theta,
+                    )
+                    for c in candidates
+                ]
+            )
+            score = sim * asf
+        return score, sim, count
+
+    steps = np.array([o.step_xy, o.step_xy, math.radians(o.step_theta_deg)])
+    min_steps = np.array([o.min_step_xy, o.min_step_xy, math.radians(o.min_step_theta_deg)])
+    best_value, best_count = 0.0, 0.0
+    iterations = 0
+    while iterations < o.max_iterations:
+        iterations += 1
+        candidates = centre[None, :] + CANDIDATE_OFFSETS * steps[None, :]
+        candidates[:, 2] = wrap_angle(candidates[:, 2])
+        scores, values, counts = certainty(candidates)
+        best = int(np.argmax(scores))
+        best_value, best_count = float(values[best]), float(counts[best])
+        if best != 0 and scores[best] > scores[0]:
+            centre = candidates[best]
+        else:
+            steps = steps / 2.0
+            if np.all(steps < min_steps):
+                break
+    return RegistrationResult(
+        pose=(float(centre[0]), float(centre[1]), float(centre[2])),
+        certainty=best_value,
+        iterations=iterations,
+        accepted=best_value >= o.threshold,
+        feature_matching=use_features,
+        beams_compared=int(best_count),
+    )

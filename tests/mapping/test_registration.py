@@ -1,0 +1,82 @@
+import math
+
+import numpy as np
+import pytest
+
+from smartloc.io.records import LaserScan
+from smartloc.mapping.registration import (
+    CANDIDATE_OFFSETS,
+    RegistrationOptions,
+    register_scan,
+)
+from smartloc.maps.grid import OccupancyGrid
+from smartloc.maps.raycast import make_raycaster
+
+
+def _room() -> OccupancyGrid:
+    occ = np.zeros((160, 240), dtype=bool)
+    occ[0, :] = occ[-1, :] = True
+    occ[:, 0] = occ[:, -1] = True
+    occ[100:, 160:] = True
+    occ[40:50, 60:70] = True
+    return OccupancyGrid.from_masks(occ, 0.05)
+
+
+def _scan_at(grid, pose) -> LaserScan:
+    angles = -math.pi / 2 + math.pi / 180 * np.arange(181)
+    r = make_raycaster(grid, "exact").ranges(np.asarray(pose)[None, :], angles, 30.0)[0]
+    return LaserScan(0.0, r.astype(np.float64), -math.pi / 2, math.pi / 180, 30.0)
+
+
+def test_the_27_candidates_are_the_3x3x3_grid_with_the_centre_first():
+    assert CANDIDATE_OFFSETS.shape == (27, 3)
+    assert CANDIDATE_OFFSETS[0].tolist() == [0, 0, 0]
+    assert {tuple(o) for o in CANDIDATE_OFFSETS} == {
+        (i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
+    }
+
+
+@pytest.mark.parametrize("error", [(0.12, -0.08, 0.03), (-0.2, 0.15, -0.05), (0.0, 0.0, 0.0)])
+def test_recovers_the_true_pose_from_an_odometry_error(error):
+    grid = _room()
+    truth = np.array([4.0, 3.0, 0.4])
+    scan = _scan_at(grid, truth)
+    result = register_scan(scan, truth + np.array(error), grid)
+    assert result.accepted
+    assert math.hypot(result.pose[0] - truth[0], result.pose[1] - truth[1]) < 0.02
+    assert abs(result.pose[2] - truth[2]) < math.radians(0.5)
+    assert result.certainty > 0.9
+    assert 1 <= result.iterations <= 30
+
+
+def test_a_scan_from_elsewhere_is_discarded():
+    grid = _room()
+    scan = _scan_at(grid, np.array([10.0, 1.5, 2.5]))
+    result = register_scan(scan, np.array([4.0, 3.0, 0.4]), grid, RegistrationOptions())
+    assert not result.accepted
+    assert result.certainty < 0.5
+
+
+def test_features_steer_the_search_only_through_the_heading():
+    grid = _room()
+    truth = np.array([4.0, 3.0, 0.4])
+    scan = _scan_at(grid, truth)
+
+    class Line:
+        def __init__(self, theta, votes):
+            self.theta, self.votes = theta, votes
+
+    # the scan sees one wall whose normal is at 90° in the laser frame; the reference (at the
+    # prediction, whose heading is 0.05 rad too high) shows it 0.05 rad lower
+    def extractor(ranges, angles, max_range):
+        return [Line(math.pi / 2 - 0.05, 100)]
+
+    result = register_scan(
+        scan,
+        truth + np.array([0.0, 0.0, 0.05]),
+        grid,
+        scan_lines=[Line(math.pi / 2, 100)],
+        line_extractor=extractor,
+    )
+    assert result.feature_matching
+    assert abs(result.pose[2] - truth[2]) < math.radians(0.5)
