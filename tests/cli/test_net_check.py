@@ -138,10 +138,11 @@ def test_help_has_examples() -> None:
         assert f"smartloc net {sub} nets/smart_localization.yaml" in out
 
 
-def test_cli_doc_transcripts(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The `net check` examples of docs/cli.md print exactly what the page shows."""
+@pytest.mark.parametrize(("page", "count"), [("cli.md", 2), ("net-format.md", 2)])
+def test_doc_transcripts(page: str, count: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The `net check` examples of the docs print what the page shows (`...` elides lines)."""
     monkeypatch.chdir(REPO)
-    text = (REPO / "docs" / "cli.md").read_text(encoding="utf-8")
+    text = (REPO / "docs" / page).read_text(encoding="utf-8")
     blocks = [b.split("\n", 1)[1] for b in text.split("```")[1::2] if b.startswith("console")]
     checked = 0
     for block in blocks:
@@ -150,9 +151,14 @@ def test_cli_doc_transcripts(monkeypatch: pytest.MonkeyPatch) -> None:
         if args[:3] != ["smartloc", "net", "check"]:
             continue
         result = CliRunner(env={"COLUMNS": "200"}).invoke(main, args[1:])
-        assert result.stdout == shown, command
+        if "  ...\n" in shown:
+            printed = result.stdout.splitlines()
+            for line in shown.splitlines():
+                assert line.strip() == "..." or line in printed, (command, line)
+        else:
+            assert result.stdout == shown, command
         checked += 1
-    assert checked == 2
+    assert checked == count
 
 
 def test_check_parses_property_formulas(tmp_path: Path) -> None:

@@ -286,13 +286,6 @@ def test_docs_python_example_runs() -> None:
     assert result.stdout.startswith("smart_localization 12 ")
 
 
-def test_docs_console_examples_match() -> None:
-    text = DOC.read_text(encoding="utf-8")
-    expected = (GOLDEN / "several_errors.expected").read_text().splitlines()
-    for line in expected[:3]:
-        assert f"  tests/net/golden/{line}" in text
-
-
 # --------------------------------------------------------------------------- fuzz: never a crash
 
 SEED_TEXT = (GOLDEN / "valid_full.yaml").read_text(encoding="utf-8")
