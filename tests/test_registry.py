@@ -100,7 +100,7 @@ def test_blocked_plugins_are_not_loaded() -> None:
 def test_trace_env_var_traces_hook_calls() -> None:
     code = (
         "from smartloc.registry import build_registry\n"
-        "r = build_registry()\n"
+        "r = build_registry(entry_points=False)\n"
         "r.pm.hook.smartloc_cycle_end(cycle=0, record={})\n"
     )
     env = {**os.environ, "SMARTLOC_TRACE_HOOKS": "1"}
