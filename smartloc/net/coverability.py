@@ -101,8 +101,10 @@ class CoverabilityGraph:
         parent: Per node, ``(parent node, transition)`` of the tree edge that created it,
             ``(-1, -1)`` for the root.
         edges: ``(src, transition, dst)`` for every firing, tree edges and the others.
-        accelerations: ``(node, ancestor, places)``: the node's marking strictly covered the
-            ancestor's, and these place indices became ω there.
+        accelerations: ``(node, ancestor, places, real)``: the node's marking strictly
+            covered the ancestor's, and these place indices became ω there; ``real`` is True
+            when the covering holds for the actual token counts (no ω involved), so the loop
+            pumps as it stands.
         complete: False when a budget stopped the construction.
         stop_reason: ``"max_nodes"``, ``"time_budget"`` or ``None``.
         seconds: Wall-clock time (s).
@@ -113,7 +115,7 @@ class CoverabilityGraph:
     markings: tuple[tuple[int, ...], ...]
     parent: tuple[tuple[int, int], ...]
     edges: tuple[tuple[int, int, int], ...]
-    accelerations: tuple[tuple[int, int, tuple[int, ...]], ...]
+    accelerations: tuple[tuple[int, int, tuple[int, ...], bool], ...]
     complete: bool
     stop_reason: str | None
     seconds: float
@@ -122,7 +124,7 @@ class CoverabilityGraph:
     def unbounded_places(self) -> tuple[str, ...]:
         """Places that hold ω in some node (unbounded), in place order."""
         seen: set[int] = set()
-        for _, _, places in self.accelerations:
+        for _, _, places, _ in self.accelerations:
             seen.update(places)
         return tuple(self.places[p] for p in sorted(seen))
 
@@ -156,17 +158,17 @@ class CoverabilityGraph:
 
     def witnesses(self) -> tuple[PumpingWitness, ...]:
         """One pumping witness per unbounded place (the first acceleration that made it ω)."""
-        first: dict[int, tuple[int, int]] = {}
-        for node, ancestor, places in self.accelerations:
+        first: dict[int, tuple[int, int, bool]] = {}
+        for node, ancestor, places, real in self.accelerations:
             for p in places:
-                first.setdefault(p, (node, ancestor))
+                first.setdefault(p, (node, ancestor, real))
         out = []
         for p in sorted(first):
-            node, ancestor = first[p]
+            node, ancestor, real = first[p]
             full = self.path_to(node)
             prefix = self.path_to(ancestor)
             pump = full[len(prefix) :]
-            exact = all(OMEGA not in self.markings[a] for a in self._ancestors(node))
+            exact = real and all(OMEGA not in self.markings[a] for a in self._ancestors(node))
             out.append(
                 PumpingWitness(
                     place=self.places[p],
@@ -223,7 +225,7 @@ def karp_miller(
     parent: list[tuple[int, int]] = [(-1, -1)]
     index: dict[tuple[int, ...], int] = {root: 0}
     edges: list[tuple[int, int, int]] = []
-    accelerations: list[tuple[int, int, tuple[int, ...]]] = []
+    accelerations: list[tuple[int, int, tuple[int, ...], bool]] = []
     queue: deque[int] = deque([0])
     stop_reason: str | None = None
     while queue:
@@ -259,7 +261,7 @@ def karp_miller(
                 parent.append((node, t))
                 index[accelerated] = dst
                 queue.append(dst)
-                accelerations.extend((dst, a, places) for a, places in grown)
+                accelerations.extend((dst, a, places, real) for a, places, real in grown)
             edges.append((node, t, dst))
     return CoverabilityGraph(
         places=cnet.places,
@@ -300,10 +302,10 @@ def _accelerate(
     markings: list[tuple[int, ...]],
     parent: list[tuple[int, int]],
     can_pump: list[bool],
-) -> tuple[tuple[int, ...], list[tuple[int, tuple[int, ...]]]]:
+) -> tuple[tuple[int, ...], list[tuple[int, tuple[int, ...], bool]]]:
     """Apply the Karp-Miller acceleration against every ancestor (the node itself included)."""
     current = list(succ)
-    grown: list[tuple[int, tuple[int, ...]]] = []
+    grown: list[tuple[int, tuple[int, ...], bool]] = []
     a = node
     while a >= 0:
         anc = markings[a]
@@ -324,6 +326,12 @@ def _accelerate(
             if pumpable and all(can_pump[p] for p in pumpable):
                 for p in pumpable:
                     current[p] = OMEGA
-                grown.append((a, tuple(pumpable)))
+                # Real when the actual successor covers the ancestor without any ω.
+                real = (
+                    OMEGA not in succ
+                    and OMEGA not in anc
+                    and all(n >= k for n, k in zip(succ, anc, strict=True))
+                )
+                grown.append((a, tuple(pumpable), real))
         a = parent[a][0]
     return tuple(current), grown

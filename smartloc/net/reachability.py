@@ -378,7 +378,10 @@ def _triggers(
     """
     n_bits = layout.n_words * _WORD_BITS
     has = by_bit.any(axis=1)
-    first = np.argmax(by_bit, axis=1) if by_bit.shape[1] else np.zeros(len(has), dtype=np.int64)
+    if by_bit.shape[1]:
+        first = np.argmax(by_bit, axis=1)
+    else:
+        first = np.zeros(by_bit.shape[0], dtype=np.int64)
     triggered = np.flatnonzero(has)
     places = first[triggered]
     bit = layout.word[places] * _WORD_BITS + layout.shift[places]

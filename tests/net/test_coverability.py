@@ -120,3 +120,18 @@ def test_verdict_agrees_with_an_exhaustive_search(cnet: CompiledNet) -> None:
     # them runs out.
     with pytest.raises(AssertionError, match="exceeded its limit"):
         engine_graph(cnet, limit=3000)
+
+
+def test_a_covering_that_needs_omega_tokens_is_not_called_exact() -> None:
+    # Found by hypothesis: t0 needs two p2, t1 gives one back per round. After t0 t1 the
+    # marking (p2=1, p3=1) does not cover the initial (p2=2, p3=0); it only does once p2 is ω.
+    cnet = make_net(
+        [{"id": "p2", "tokens": 2}, {"id": "p3"}],
+        [
+            {"id": "t0", "in": {"p2": 2}, "out": ["p3"]},
+            {"id": "t1", "in": ["p3"], "out": ["p2", "p3"]},
+        ],
+    )
+    witnesses = {w.place: w for w in karp_miller(cnet).witnesses()}
+    assert witnesses["p2"].exact and _pumps(cnet, "p2", ("t0",), ("t1",))
+    assert not witnesses["p3"].exact
