@@ -69,3 +69,30 @@ def config_factory(tmp_path: Path) -> Any:
         return write_config(tmp_path, rows, **kwargs)
 
     return make
+
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def shipped_net_path() -> Path:
+    """The shipped smart-localization net file."""
+    from smartloc.resources import find_bundled_net
+
+    path = find_bundled_net("smart_localization")
+    assert path is not None
+    return path
+
+
+@pytest.fixture
+def paper_run(tmp_path: Path) -> Path:
+    """The run record of configs/scripted_paper.yaml, written into tmp_path."""
+    from smartloc.registry import build_registry
+    from smartloc.runtime import Runtime, RunWriter, load_config, open_source
+
+    registry = build_registry()
+    loaded = load_config(REPO / "configs" / "scripted_paper.yaml", registry)
+    runtime = Runtime(loaded, registry)
+    out = tmp_path / "run.jsonl"
+    with RunWriter(out) as writer:
+        runtime.run(open_source(loaded, runtime), writer=writer)
+    return out
