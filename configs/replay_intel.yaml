@@ -22,6 +22,7 @@ localizers:
       likelihood_field: {sigma_hit: 0.2}
       motion: {alpha1: 0.01, alpha2: 0.01, alpha3: 0.01, alpha4: 0.01}
       raycast_method: edt
+      global_tempering: 0.05
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:

@@ -96,6 +96,7 @@ class MonteCarloLocalizer:
         self._w_fast = 0.0
         self._figures: dict[str, float] = {}
         self._best_zhat: tuple[FloatArray, FloatArray, FloatArray, float] | None = None
+        self._posterior: tuple[FloatArray, FloatArray] | None = None
         # A filter started at a known pose keeps tracking through the net's first
         # ``samples: global`` request (the start marking is "not yet localized" before any scan
         # was judged); from its first update on, every request is followed.
@@ -135,6 +136,7 @@ class MonteCarloLocalizer:
     def predict(self, motion: Pose2D, frame: Frame) -> None:
         """Move every sample by a noisy copy of the odometry motion."""
         del frame
+        self._posterior = None
         self.particles = sample_odometry_motion(
             self.particles, np.asarray(motion), self.options.motion, self.rng
         )
@@ -155,6 +157,8 @@ class MonteCarloLocalizer:
             log_w = self._field_log_weights(laser_poses, z, angles)
             keep = np.isfinite(z) & (z > 0) & (z < o.likelihood_field.max_range)
             mean_lik = float(np.mean(np.exp(log_w / max(1, int(keep.sum())))))
+            if self.mode == "global":
+                log_w = o.global_tempering * log_w
             zhat = None
         else:
             zhat = self.raycaster.ranges(laser_poses, angles, max_range)
@@ -197,6 +201,9 @@ class MonteCarloLocalizer:
         self._figures["reliability"] = agreement_ratio(
             z, self._best_zhat[2], max_range, o.reliability_tolerance
         )
+        # The belief after the measurement is the weighted set; resampling and injection only
+        # prepare the next cycle, so the estimate and v(s) are taken before them.
+        self._posterior = (self.particles.copy(), self.weights.copy())
         if ess < o.resample_threshold * len(self.particles):
             self._resample()
 
@@ -290,36 +297,40 @@ class MonteCarloLocalizer:
                 return n
         return n_max
 
+    def _belief(self) -> tuple[FloatArray, FloatArray]:
+        """The weighted samples of the current belief (before resampling after an update)."""
+        if self._posterior is not None:
+            return self._posterior
+        return self.particles, self.weights
+
     def _estimate_pose(self) -> FloatArray:
+        particles, w = self._belief()
         if self.options.estimate == "max_weight":
-            return np.asarray(self.particles[int(np.argmax(self.weights))], dtype=np.float64)
-        w = self.weights
-        mean_xy = (self.particles[:, :2] * w[:, None]).sum(axis=0)
-        theta = math.atan2(
-            float((np.sin(self.particles[:, 2]) * w).sum()),
-            float((np.cos(self.particles[:, 2]) * w).sum()),
-        )
-        return np.array([mean_xy[0], mean_xy[1], theta])
+            return np.asarray(particles[int(np.argmax(w))], dtype=np.float64)
+        return self._mean()
 
     def covariance(self) -> FloatArray:
         """``(3, 3)`` weighted covariance of the samples (heading deviations wrapped)."""
-        w = self.weights
-        mean = self._mean()
-        d = self.particles - mean[None, :]
+        particles, w = self._belief()
+        d = particles - self._mean()[None, :]
         d[:, 2] = wrap_angle(d[:, 2])
         return np.asarray((d * w[:, None]).T @ d, dtype=np.float64)
 
     def _mean(self) -> FloatArray:
-        w = self.weights
-        xy = (self.particles[:, :2] * w[:, None]).sum(axis=0)
+        particles, w = self._belief()
+        xy = (particles[:, :2] * w[:, None]).sum(axis=0)
         theta = math.atan2(
-            float((np.sin(self.particles[:, 2]) * w).sum()),
-            float((np.cos(self.particles[:, 2]) * w).sum()),
+            float((np.sin(particles[:, 2]) * w).sum()),
+            float((np.cos(particles[:, 2]) * w).sum()),
         )
         return np.array([xy[0], xy[1], theta])
 
     def estimate(self) -> Estimate:
-        """Pose (max-probability sample or mean), covariance, samples and figures."""
+        """Pose (mean or max-probability sample), covariance, samples and figures.
+
+        After an update these describe the weighted samples before resampling (the
+        posterior); samples injected for the next cycle do not count in v(s).
+        """
         cov = self.covariance()
         spread_m2 = float(cov[0, 0] + cov[1, 1])
         figures = dict(self._figures)
@@ -329,11 +340,12 @@ class MonteCarloLocalizer:
             n_samples=float(len(self.particles)),
             global_mode=float(self.mode == "global"),
         )
+        particles, w = self._belief()
         return Estimate(
             pose=Pose2D.from_array(self._estimate_pose()),
             covariance=cov,
-            samples=self.particles.copy(),
-            weights=self.weights.copy(),
+            samples=particles.copy(),
+            weights=w.copy(),
             figures=figures,
         )
 
@@ -343,6 +355,9 @@ class MonteCarloLocalizer:
             return
         if mode == "global" and self._hold_global:
             return
+        # continue from the belief after the last measurement (not the injected set)
+        self.particles, self.weights = self._belief()
+        self._posterior = None
         o = self.options
         self.mode = mode
         n = len(self.particles)
@@ -362,6 +377,7 @@ class MonteCarloLocalizer:
         """Restart tracking around a known pose with the given covariance."""
         std = np.sqrt(np.clip(np.diag(np.asarray(covariance, dtype=np.float64)), 1e-8, None))
         self.mode = "tracking"
+        self._posterior = None
         self.particles = self._around(
             np.asarray(pose, dtype=np.float64), std, self.options.tracking_samples
         )

@@ -90,6 +90,14 @@ class MclOptions(BaseModel):
         50, ge=1, description="ASF is evaluated on the best K samples by RISF (speed) [G]."
     )
     likelihood_field: LikelihoodFieldOptions = Field(default_factory=LikelihoodFieldOptions)
+    global_tempering: float = Field(
+        1.0,
+        gt=0,
+        le=1,
+        description="Likelihood field, global mode: log weights are multiplied by this factor "
+        "(1 = off), so one scan cannot collapse the samples onto a look-alike place; the "
+        "belief narrows only as consecutive scans agree [G].",
+    )
     motion: MotionNoise = Field(default_factory=MotionNoise)
     resample_threshold: float = Field(
         0.5, gt=0, le=1, description="Resample when ESS < threshold x N (fraction) [R]."

@@ -28,6 +28,8 @@ COMMANDS: dict[str, str] = {
     "conform": "smartloc.cli.conform_cmd:conform",
     "world": "smartloc.cli.world_cmds:world",
     "sim": "smartloc.cli.sim_cmd:sim",
+    "demo": "smartloc.cli.demo_cmd:demo",
+    "replay": "smartloc.cli.replay_cmd:replay",
 }
 
 

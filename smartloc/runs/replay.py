@@ -69,11 +69,16 @@ localizers:
       likelihood_field: {sigma_hit: 0.2}
       motion: {alpha1: 0.01, alpha2: 0.01, alpha3: 0.01, alpha4: 0.01}
       raycast_method: edt
+      global_tempering: 0.05
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:
   - plugin: smart_monitors
-    options: {raycast_method: edt}
+    options:
+      raycast_method: edt
+      reliability_min: 0.3
+      v_threshold_mm2: 1.0e5
+      corruption_mode: front
 behaviours:
   - plugin: motion
   - plugin: pose_source
