@@ -612,7 +612,7 @@ def _plain_message(
                     hint = f"add `{key}: {choices[0]}`"
                 elif info.description:
                     what = info.description.rstrip(".")
-                    hint += f" — {what[:1].lower()}{what[1:]}"
+                    hint += f" — {what}"
         return f"required key {key!r} is missing", hint, False
     if kind in _TYPE_WORDS:
         return f"expected {_TYPE_WORDS[kind]}, got {got}", _TYPE_HINTS.get(kind, ""), False

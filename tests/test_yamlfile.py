@@ -129,7 +129,7 @@ def test_plain_words_and_locations() -> None:
         "r.yaml:4:12: wheels[0].count: expected an integer, got 'two' (hint: write a whole"
         " number without quotes, e.g. 2)",
         "r.yaml:5:5: wheels[1].radius: required key 'radius' is missing (hint: add `radius:"
-        " ...` — wheel radius (m))",
+        " ...` — Wheel radius (m))",
         "r.yaml:6:5: wheels[1].radiu: unknown key 'radiu' (hint: did you mean 'radius'?"
         " allowed keys: radius, count)",
         "r.yaml:7:1: sped: unknown key 'sped' (hint: did you mean 'speed'? allowed keys:"

@@ -47,6 +47,15 @@ def _normalise_arcs(value: Any) -> Any:
     """
     if value is None:
         return {}
+    if isinstance(value, str | int | float):
+        raise PydanticCustomError(
+            "arc_form",
+            "{message}",
+            {
+                "message": f"expected a list of place ids or a mapping place -> weight, got"
+                f" {value!r}; write [{value}] (weight 1) or {{{value}: 2}}"
+            },
+        )
     if isinstance(value, list | tuple):
         out: dict[Any, int] = {}
         for index, item in enumerate(value):
@@ -239,6 +248,24 @@ class Net(_Model):
         " `P3: {motion: random}`.",
     )
     properties: tuple[Property, ...] = Field(default=(), description="Properties to verify.")
+
+    @field_validator("actions", mode="before")
+    @classmethod
+    def _actions_are_mappings(cls, value: Any) -> Any:
+        if isinstance(value, dict):
+            for place, acts in value.items():
+                if acts is not None and not isinstance(acts, dict):
+                    raise PydanticCustomError(
+                        "action_form",
+                        "{message}",
+                        {
+                            "message": f"the actions of {place!r} must be a mapping of action"
+                            f" names to values, got {acts!r}; write e.g."
+                            f" `{place}: {{motion: random}}`",
+                            "loc_suffix": (place,),
+                        },
+                    )
+        return value
 
     @field_validator("format", mode="before")
     @classmethod
