@@ -106,3 +106,30 @@ def random_nets(
             arcs["in"][draw(st.sampled_from(names))] = 1
         transitions.append({"id": f"t{i}", **{k: v for k, v in arcs.items() if v}})
     return make_net(places, transitions)
+
+
+@st.composite
+def wide_nets(draw: st.DrawFn) -> CompiledNet:
+    """Nets of 10-24 places with capacities of 1024 to 4000 (11 or 12 bits each).
+
+    Explored with the capacities as bounds, their packed rows span several words; few tokens
+    keep the state space small.
+    """
+    n_p = draw(st.integers(10, 24))
+    names = [f"q{i}" for i in range(n_p)]
+    places: list[dict[str, Any]] = [
+        {"id": n, "capacity": draw(st.integers(1024, 4000)), "tokens": 0} for n in names
+    ]
+    for _ in range(draw(st.integers(1, 3))):
+        places[draw(st.integers(0, n_p - 1))]["tokens"] = 1
+    transitions = []
+    for i in range(draw(st.integers(1, 8))):
+        src = draw(st.sampled_from(names))
+        dst = draw(st.sampled_from(names))
+        t: dict[str, Any] = {"id": f"m{i}", "in": [src], "out": [dst]}
+        if draw(st.booleans()):
+            t["read"] = [draw(st.sampled_from(names))]
+        if draw(st.integers(0, 3)) == 0:
+            t["inhibit"] = {draw(st.sampled_from(names)): draw(st.integers(1, 2))}
+        transitions.append(t)
+    return make_net(places, transitions)

@@ -14,6 +14,7 @@ from tests.net.reach_helpers import (
     make_net,
     random_nets,
     snakes_markings,
+    wide_nets,
 )
 
 
@@ -213,3 +214,15 @@ def test_degenerate_nets() -> None:
     drain = explore(make_net([{"id": "a", "tokens": 70}], [{"id": "t", "in": {"a": 1}}]))
     assert drain.n_states == 71 and drain.max_tokens_place == 70
     assert drain.markings.dtype == np.int8 and int(drain.layout.bits[0]) == 7
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(wide_nets())
+def test_multi_word_rows_match_the_engine(cnet: CompiledNet) -> None:
+    # Size the fields by the capacities (the invariants would give one bit per place).
+    g = explore(cnet, bounds=cnet.capacity)
+    assert g.layout.n_words >= 2
+    ref_states, ref_edges = engine_graph(cnet)
+    states, edges = graph_sets(g)
+    assert states == ref_states
+    assert sorted(edges) == sorted(ref_edges)
