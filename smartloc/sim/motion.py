@@ -39,6 +39,7 @@ __all__ = [
     "MotionOptions",
     "PurePursuit",
     "Wander",
+    "free_run",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -74,6 +75,31 @@ class MotionOptions(BaseModel):
 # --------------------------------------------------------------------------- wander
 
 
+def free_run(angles: FloatArray, ranges: FloatArray, robot_radius: float) -> float:
+    """How far the robot's body can drive straight ahead before touching a reading, metres.
+
+    Every reading whose lateral offset is within the body's half width (plus 5 cm) blocks the
+    swept corridor at its forward distance, so an obstacle diagonally ahead counts as well as
+    one dead ahead.
+
+    Args:
+        angles: ``(B,)`` reading angles in the robot frame, radians.
+        ranges: ``(B,)`` ranges from the robot's centre, metres (inf/NaN: no return).
+        robot_radius: Body radius, metres.
+
+    Returns:
+        The free run (negative when something already touches the front), or ``inf``.
+    """
+    r = np.where(np.isfinite(ranges), ranges, np.inf)
+    forward = r * np.cos(angles)
+    lateral = np.abs(r * np.sin(angles))
+    blocking = (lateral < robot_radius + 0.05) & (forward > -0.05) & np.isfinite(r)
+    if not blocking.any():
+        return math.inf
+    half = np.sqrt(np.maximum((robot_radius + 0.05) ** 2 - lateral[blocking] ** 2, 0.0))
+    return float((forward[blocking] - half).min())
+
+
 @dataclass
 class Wander:
     """Collision-avoiding random exploration from range readings.
@@ -106,7 +132,7 @@ class Wander:
         r = np.where(np.isfinite(ranges), ranges, np.inf)
         front = np.abs(angles) <= math.radians(o.front_half_angle_deg)
         d_front = float(r[front].min()) if front.any() else math.inf
-        clearance = d_front - self.robot_radius
+        clearance = min(d_front - self.robot_radius, free_run(angles, ranges, self.robot_radius))
         left = r[(angles > 0) & (angles < math.pi / 2)]
         right = r[(angles < 0) & (angles > -math.pi / 2)]
         open_left = float(np.minimum(left, 5.0).mean()) if left.size else 0.0
@@ -517,11 +543,9 @@ class MotionController:
             if self._pursuit is None:
                 return 0.0, 0.0
             v, w = self._pursuit.velocity(pose)
-            # never drive into something the sensors see right ahead (people on the path)
-            front = np.abs(angles) <= math.radians(self.options.front_half_angle_deg)
-            r = np.where(np.isfinite(ranges), ranges, np.inf)
-            if front.any() and float(r[front].min()) - self.wander.robot_radius < (
-                self.options.stop_distance_m * 0.6
+            # never drive into something the sensors see in the way (people on the path)
+            if free_run(angles, ranges, self.wander.robot_radius) < 0.6 * (
+                self.options.stop_distance_m
             ):
                 v = 0.0
         if self.speed is not None and v > 0:

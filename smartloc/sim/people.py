@@ -211,8 +211,12 @@ class Crowd:
             target = self._propose(p, t, dt, robot_xy)
             if target is None:
                 continue
-            if math.hypot(target[0] - rx, target[1] - ry) < p.radius + keep_off:
-                continue  # wait for the robot to pass
+            ahead = math.hypot(target[0] - rx, target[1] - ry)
+            if ahead < p.radius + keep_off and ahead < math.hypot(p.x - rx, p.y - ry):
+                # the robot is in the way: walk round it instead of through it
+                target = self._detour(p, target, robot_xy, p.radius + keep_off, p.speed * dt)
+                if target is None:
+                    continue  # no room to pass: wait
             if p.state == PersonState.ROUTE and isinstance(p.route, LoopRoute):
                 p.s += p.direction * p.speed * dt
             elif p.state == PersonState.TO_CROWD:
@@ -253,6 +257,27 @@ class Crowd:
                 return (gx, gy)
         p.state = PersonState.ROUTE
         return None
+
+    def _detour(
+        self,
+        p: Person,
+        target: tuple[float, float],
+        robot_xy: tuple[float, float],
+        keep: float,
+        step: float,
+    ) -> tuple[float, float] | None:
+        """A step round the robot's keep-off circle towards the side ``target`` is on."""
+        rx, ry = robot_xy
+        tx, ty = target
+        here = math.atan2(p.y - ry, p.x - rx)
+        there = here if math.hypot(tx - rx, ty - ry) < 1e-9 else math.atan2(ty - ry, tx - rx)
+        rho = max(math.hypot(p.x - rx, p.y - ry), keep)
+        turn = (there - here + math.pi) % (2 * math.pi) - math.pi
+        angle = there if abs(turn) * rho <= step else here + math.copysign(step / rho, turn)
+        nx, ny = rx + rho * math.cos(angle), ry + rho * math.sin(angle)
+        if self.world.clearance_at(nx, ny) < p.radius:
+            return None
+        return (nx, ny)
 
     def _approach(
         self, p: Person, step: float, robot_xy: tuple[float, float]

@@ -223,11 +223,12 @@ class Simulator:
         self.robot.command(v, w)
         people = self.crowd.discs()
         new = self.robot.propose(dt)
-        if not self._free(new, people):
+        gap = self._gap(new, people)
+        if gap < self.robot.radius and gap < self._gap(truth, people):
+            # a bumper stop: no translation towards an obstacle; turning in place is always
+            # possible for a round robot, and moving away from a contact is allowed
             new = self.robot.turn_only(dt)
             self.bumps += 1
-            if not self._free(new, people):
-                new = truth
         self.distance += math.hypot(new.x - truth.x, new.y - truth.y)
         self.robot.pose = new
         self.odometry.update(truth, new)
@@ -242,15 +243,13 @@ class Simulator:
             self._next_kidnap += 1
             self.kidnaps += 1
 
-    def _free(self, pose: Pose2D, people: FloatArray) -> bool:
-        r = self.robot.radius
-        if self.world.clearance_at(pose.x, pose.y) < r:
-            return False
+    def _gap(self, pose: Pose2D, people: FloatArray) -> float:
+        """Distance from the robot's centre to the nearest wall, obstacle or person."""
+        gap = self.world.clearance_at(pose.x, pose.y)
         if len(people):
-            gap = np.hypot(people[:, 0] - pose.x, people[:, 1] - pose.y) - people[:, 2]
-            if float(gap.min()) < r:
-                return False
-        return True
+            d = np.hypot(people[:, 0] - pose.x, people[:, 1] - pose.y) - people[:, 2]
+            gap = min(gap, float(d.min()))
+        return gap
 
     def step(self) -> Frame:
         """Advance to the next sensor event and return its frame."""

@@ -197,3 +197,14 @@ def test_hough_gate_of_seed_001_sees_the_hall_as_non_polygonal(
             decisions.append(detect_lines(f.scan).polygonal)
     share = float(np.mean(decisions))
     assert low <= share <= high
+
+
+def test_robot_and_people_never_deadlock_in_a_busy_corridor() -> None:
+    """10 people on two loops through the office corridor: nobody waits for ever."""
+    sim = Simulator(load_world("office_floor"), seed=3, people=10)
+    for _ in range(4000):
+        sim.step()
+    assert sim.bumps == 0
+    assert sim.distance > 15.0
+    moved = [p for p in sim.crowd.people if p.state == 0]
+    assert len(moved) == 10
