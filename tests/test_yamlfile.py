@@ -232,3 +232,13 @@ def test_alias_bomb_is_refused() -> None:
 def test_small_aliases_are_fine() -> None:
     doc = load_yaml("base: &b {x: 1}\nuse: [*b, *b]\n")
     assert doc.data["use"] == [{"x": 1}, {"x": 1}]
+
+
+def test_docstring_examples() -> None:
+    import doctest
+
+    import smartloc.yamlfile as module
+
+    result = doctest.testmod(module)
+    assert result.attempted > 0
+    assert result.failed == 0

@@ -295,7 +295,7 @@ def check_net(net: Net, *, closure_checks: bool = True) -> list[Diagnostic]:
     Args:
         net: The net, from any source.
         closure_checks: Also refuse immediate transitions that would fire forever in the
-            closure (always enabled, or giving back what they take). These matter only when
+            closure (once enabled they stay enabled). These matter only when
             the net *runs*; turn them off to analyse a plain P/T net from another tool, whose
             unlabelled transitions are not meant as immediate.
 
@@ -304,7 +304,7 @@ def check_net(net: Net, *, closure_checks: bool = True) -> list[Diagnostic]:
         path in the YAML layout, the element id and a hint. Empty when the net is valid.
 
     Example:
-        >>> from smartloc.net.model import Net, Transition
+        >>> from smartloc.net.model import Net
         >>> net = Net.model_validate({"format": 1, "places": [{"id": "P1"}],
         ...     "transitions": [{"id": "t1", "event": "Go", "in": ["P2"]}]})
         >>> [d.format() for d in check_net(net)]

@@ -299,3 +299,11 @@ def test_self_sustaining_immediate(
     places = [{"id": "A", "tokens": 1}, {"id": "B", "capacity": capacity}]
     n = net(places=places, transitions=[transition])
     assert any("fires forever" in d.message for d in check_net(n)) is flagged
+
+
+def test_docstring_examples() -> None:
+    import doctest
+
+    import smartloc.net.validate as module
+
+    assert doctest.testmod(module).failed == 0
