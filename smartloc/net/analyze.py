@@ -242,7 +242,7 @@ def analyze_net(
     if not graph.complete:
         notes.append(
             f"partial answer: the exploration stopped ({graph.stop_reason}) after"
-            f" {graph.n_states} states; counts are lower bounds, unknown verdicts are null"
+            f" {graph.n_states} states; counts are lower bounds and unproved verdicts unknown"
         )
     examples = []
     for s in ga.deadlocks[: opts.max_paths]:
