@@ -15,8 +15,10 @@ BENCHMARKS: dict[str, str] = {
     "reach": "smartloc.bench.reach:command",
     "engine": "smartloc.bench.engine:command",
     "sim": "smartloc.bench.sim:command",
+    "demo": "smartloc.bench.demo:command",
     "verify": "smartloc.bench.verify:command",
     "pnml": "smartloc.bench.pnml:command",
+    "mapping": "smartloc.bench.mapping:command",
 }
 
 

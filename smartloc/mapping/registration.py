@@ -78,6 +78,15 @@ class RegistrationOptions(BaseModel):
     min_beams: int = Field(
         10, ge=1, description="A candidate comparing fewer beams gets certainty 0 [G]."
     )
+    prior_sigma_xy: float | None = Field(
+        None,
+        gt=0,
+        description="Odometry prior: candidates are weighted by a Gaussian of their distance "
+        "from the prediction with this std, metres; None searches by similarity alone [G].",
+    )
+    prior_sigma_theta_deg: float = Field(
+        5.0, gt=0, description="Odometry prior: heading std, degrees [G]."
+    )
     asf_sigma_deg: float = Field(2.0, gt=0, description="ASF angle tolerance, degrees [G].")
     max_range: float | None = Field(
         None, gt=0, description="Compare beams only up to this range, metres (None: sensor's)."
@@ -171,6 +180,12 @@ def register_scan(
         zhat0 = caster.ranges(compose(centre, offset)[None, :], all_angles, max_range)[0]
         reference_lines = line_extractor(np.asarray(zhat0, dtype=np.float64), all_angles, max_range)
     theta0 = float(centre[2])
+    origin = centre.copy()
+    prior_sigma = (
+        None
+        if o.prior_sigma_xy is None
+        else np.array([o.prior_sigma_xy, o.prior_sigma_xy, math.radians(o.prior_sigma_theta_deg)])
+    )
 
     def certainty(candidates: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         lasers = compose(candidates, offset)
@@ -197,6 +212,10 @@ def register_scan(
                 ]
             )
             score = sim * asf
+        if prior_sigma is not None:
+            d = candidates - origin[None, :]
+            d[:, 2] = wrap_angle(d[:, 2])
+            score = score * np.exp(-0.5 * np.sum((d / prior_sigma[None, :]) ** 2, axis=1))
         return score, sim, count
 
     steps = np.array([o.step_xy, o.step_xy, math.radians(o.step_theta_deg)])
