@@ -115,6 +115,23 @@ class Wander:
     robot_radius: float
     _omega: float = 0.0
     _turning: int = 0
+    _seen: tuple[object, tuple[float, float, float]] | None = None
+
+    def _summary(self, angles: FloatArray, ranges: FloatArray) -> tuple[float, float, float]:
+        """``(clearance ahead, openness left, openness right)``, computed once per scan."""
+        if self._seen is not None and self._seen[0] is ranges:
+            return self._seen[1]
+        o = self.options
+        r = np.where(np.isfinite(ranges), ranges, np.inf)
+        front = np.abs(angles) <= math.radians(o.front_half_angle_deg)
+        d_front = float(r[front].min()) if front.any() else math.inf
+        clearance = min(d_front - self.robot_radius, free_run(angles, ranges, self.robot_radius))
+        left = r[(angles > 0) & (angles < math.pi / 2)]
+        right = r[(angles < 0) & (angles > -math.pi / 2)]
+        open_left = float(np.minimum(left, 5.0).mean()) if left.size else 0.0
+        open_right = float(np.minimum(right, 5.0).mean()) if right.size else 0.0
+        self._seen = (ranges, (clearance, open_left, open_right))
+        return clearance, open_left, open_right
 
     def velocity(self, angles: FloatArray, ranges: FloatArray, dt: float) -> tuple[float, float]:
         """Wheel command from the latest ranges.
@@ -129,14 +146,7 @@ class Wander:
         """
         o = self.options
         w_max = math.radians(o.max_turn_rate_dps)
-        r = np.where(np.isfinite(ranges), ranges, np.inf)
-        front = np.abs(angles) <= math.radians(o.front_half_angle_deg)
-        d_front = float(r[front].min()) if front.any() else math.inf
-        clearance = min(d_front - self.robot_radius, free_run(angles, ranges, self.robot_radius))
-        left = r[(angles > 0) & (angles < math.pi / 2)]
-        right = r[(angles < 0) & (angles > -math.pi / 2)]
-        open_left = float(np.minimum(left, 5.0).mean()) if left.size else 0.0
-        open_right = float(np.minimum(right, 5.0).mean()) if right.size else 0.0
+        clearance, open_left, open_right = self._summary(angles, ranges)
         if self._turning:
             if clearance > o.stop_distance_m * 1.6:
                 self._turning = 0
@@ -544,9 +554,8 @@ class MotionController:
                 return 0.0, 0.0
             v, w = self._pursuit.velocity(pose)
             # never drive into something the sensors see in the way (people on the path)
-            if free_run(angles, ranges, self.wander.robot_radius) < 0.6 * (
-                self.options.stop_distance_m
-            ):
+            clearance, _, _ = self.wander._summary(angles, ranges)
+            if clearance < 0.6 * self.options.stop_distance_m:
                 v = 0.0
         if self.speed is not None and v > 0:
             v = min(v, self.speed)
