@@ -1,0 +1,48 @@
+# The robot of `smartloc demo`: the KIST guide robot in the simulated exhibition hall, closed
+# loop (docs/demo.md). The net is the shipped smart-localization net and decides everything;
+# the simulator is the input source (the demo's scenario adds the crowd and the kidnapping to
+# the world). The MCL and monitor options are tuned for the hall here [G], not in the plugins'
+# defaults.
+format: 1
+name: demo_exhibition_hall
+description: Closed-loop smart localization in the simulated exhibition hall (smartloc demo)
+net: smart_localization
+source:
+  plugin: simulator
+  options:
+    world: exhibition_hall
+    people: 30                       # the hall's maximum: visitors near the robot form the crowd
+    frames: scan
+    sim:
+      sonar: {enabled: false}        # nothing in the loop reads the sonar ring
+localizers:
+  - plugin: mcl
+    options:
+      global_samples: 5000           # ~20 per square metre of the hall's free space
+      tracking_samples: 300
+      beams: 30
+      sensor_model: likelihood_field
+      likelihood_field: {sigma_hit: 0.25, z_hit: 0.8, z_rand: 0.2}   # soft: walking visitors
+      global_injection: 0.01         # keeps v(s) meaningful in global mode
+      estimate: mean
+      alpha_slow: 0.01               # augmented MCL: inject samples when the match
+      alpha_fast: 0.2                # drops (a kidnapping) [R, Thrun et al. 8.3.5]
+  - plugin: dead_reckoning
+pose_sources: {localizer: mcl, odometry: dead_reckoning}
+monitors:
+  - plugin: smart_monitors
+    options:
+      v_threshold_mm2: 3.0e6         # 3 m²: the hall is small (the paper's 3e7 is 30 m²)
+      reliability_min: 0.6
+      corruption_mode: front         # people stand in front of the walls: count short beams
+      corruption_max: 0.6
+      raycast_method: edt            # no lookup table to build at start-up
+behaviours:
+  - plugin: motion
+    options: {speed: 0.4}            # a guide robot's pace among visitors, m/s
+  - plugin: pose_source
+  - plugin: update_gate
+  - plugin: speech
+    options: {speak: false}
+  - plugin: samples
+seed: 1
