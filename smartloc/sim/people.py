@@ -10,7 +10,8 @@ A crowd event (:class:`~smartloc.sim.world.CrowdEvent`) takes the ``count`` peop
 the robot at its start time off their routes: they walk round obstacles (down the planner's
 distance field from the robot's position) to evenly spaced places ``distance_m`` from the
 robot, stay there until ``duration_s`` after the start, then walk back the way they came and
-resume their routes. Nobody walks into the robot: a person whose next step would touch it waits.
+resume their routes. Nobody walks into the robot: a person whose next step would come too close
+walks round it on a circle at a safe distance (and waits only when a wall leaves no room).
 
 Randomness: person ``i`` draws from its own generator spawned from the people's
 :class:`numpy.random.SeedSequence`, so adding people never changes the ones already there.
