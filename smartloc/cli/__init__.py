@@ -29,7 +29,6 @@ COMMANDS: dict[str, str] = {
     "world": "smartloc.cli.world_cmds:world",
     "sim": "smartloc.cli.sim_cmd:sim",
     "demo": "smartloc.cli.demo_cmd:demo",
-    "demo": "smartloc.cli.demo_cmd:demo",
     "replay": "smartloc.cli.replay_cmd:replay",
 }
 

@@ -16,7 +16,6 @@ BENCHMARKS: dict[str, str] = {
     "engine": "smartloc.bench.engine:command",
     "sim": "smartloc.bench.sim:command",
     "demo": "smartloc.bench.demo:command",
-    "demo": "smartloc.bench.demo:command",
     "verify": "smartloc.bench.verify:command",
     "pnml": "smartloc.bench.pnml:command",
     "mapping": "smartloc.bench.mapping:command",
