@@ -247,7 +247,11 @@ class ReachabilityGraph:
         return {p: int(n) for p, n in zip(self.places, m, strict=True) if n}
 
     def index_of(self, marking: Sequence[int] | IntArray) -> int | None:
-        """The state number of a marking (in place order), or ``None`` if it is not a state."""
+        """The state number of a marking (in place order), or ``None`` if it is not a state.
+
+        A linear scan of the packed rows (one comparison per state); for many lookups, index
+        :attr:`markings` yourself.
+        """
         m = np.asarray(marking, dtype=np.int64)
         if m.shape != (len(self.places),) or np.any(m < 0) or np.any(m > self.layout.field_max):
             return None
