@@ -1,14 +1,16 @@
 """An occupancy grid from laser scans taken at known poses (e.g. a SLAM trajectory).
 
 Counting model ("reflection map", Thrun, Burgard & Fox, *Probabilistic Robotics* §9.2 and
-Hähnel et al.) [R]: every returned beam adds a *hit* to the cell of its endpoint and a *miss*
-to every cell it crosses before that (exact grid traversal from the sensor); a cell's
-occupancy is ``hits / (hits + misses)``. Cells observed fewer than ``min_observations`` times
-are unknown. Beams with no return (at or above the sensor's maximum range) or longer than
-``max_usable_range`` are skipped; with ``free_on_no_return`` they instead mark free space up to
-``max_usable_range`` [G]. The grid is stored in percent and classified with
-``occupied_thresh`` and ``free_thresh`` (defaults [G], chosen for this model: a wall cell is
-crossed by grazing beams about as often as it is hit).
+Hähnel et al.) [R]: every returned beam adds a *hit* to the cell of its endpoint (taken
+``hit_offset_cells`` beyond the measured range [G], because a ray cast into the grid stops at
+the border of the first occupied cell) and a *miss* to every cell it crosses before that (exact
+grid traversal from the sensor); a cell's occupancy is ``hits / (hits + misses)``. Cells
+observed fewer than ``min_observations`` times are unknown. Beams with no return (at or above
+the sensor's maximum range) or longer than ``max_usable_range`` are skipped; with
+``free_on_no_return`` they instead mark free space up to ``max_usable_range`` [G]. The grid
+is stored in percent and classified with ``occupied_thresh`` and ``free_thresh`` (defaults
+[G], chosen for this model: a wall cell is crossed by grazing beams about as often as it is
+hit).
 
 The grid covers every sensor position and every returned endpoint plus ``margin`` metres,
 axis-aligned in the map frame; free space cleared by no-return beams is kept inside it only.
@@ -64,6 +66,13 @@ class ScanMapOptions(BaseModel):
         0.1, ge=0, lt=1, description="Hit ratio at or below which a cell is free [G]."
     )
     margin: float = Field(1.0, ge=0, description="Border around the data, metres.")
+    hit_offset_cells: float = Field(
+        0.5,
+        ge=0,
+        description="The hit is counted this many cells beyond the measured range, so a surface "
+        "on a cell border lands in the obstacle cell and ray casting into the map is unbiased "
+        "on average, as the HIMM builder does (cells) [G].",
+    )
 
     @model_validator(mode="after")
     def _ordered(self) -> ScanMapOptions:
@@ -184,7 +193,7 @@ def _beams(
         finite = np.isfinite(r) & (r > 0.0)
         returned = finite & (r < scan.max_range) & (r <= options.max_usable_range)
         use = returned.copy()
-        length = np.where(returned, r, 0.0)
+        length = np.where(returned, r + options.hit_offset_cells * options.resolution, 0.0)
         if options.free_on_no_return:
             no_return = finite & (r >= scan.max_range)
             use |= no_return

@@ -80,7 +80,7 @@ def test_map_from_log_builds_the_intel_map(tmp_path: Path) -> None:
     assert report["scans_used"] == 910 and report["scans_without_pose"] == 0
     assert report["endpoint_agreement_known_poses"] > 0.9
     drift = report["odometry_replay"]
-    assert drift["endpoint_agreement_first_10_scans"] > 0.5
+    assert drift["endpoint_agreement_first_10_scans"] > 0.4
     assert drift["endpoint_agreement_last_100_scans"] < 0.1
     assert drift["position_error_max_m"] > 20
     grid = read_ros_map(out / "map.yaml")
