@@ -10,11 +10,13 @@ Methods (see ``docs/maps.md`` for measured error and speed):
 
 * ``exact`` - Amanatides-Woo grid traversal, cell by cell. The reference.
 * ``edt`` - sphere tracing on the Euclidean distance transform with a cell-by-cell finish near
-  obstacles. It returns the exact ranges (up to rounding), usually much faster.
+  obstacles. It returns the exact ranges (up to rounding); it beats ``exact`` only on open maps
+  with long beams (measured 1.6x there, 0.7-1.4x on corridor maps).
 * ``lut`` - a precomputed table of ranges from every free cell centre for ``theta_bins``
   headings (fixed-point uint16), built with the ``edt`` kernel. Queries round the heading to a
   bin and correct to first order for the offset from the cell centre. Its memory is
-  ``free_cells * theta_bins * 2`` bytes, bounded by ``max_memory_mb``.
+  ``free_cells * theta_bins * 2`` bytes, bounded by ``max_memory_mb``; ``cache_dir`` keeps
+  built tables on disk for later processes.
 * ``auto`` - ``lut`` when a table with at least ``min_auto_bins`` headings fits the budget,
   else ``edt``.
 
