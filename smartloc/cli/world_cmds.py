@@ -144,7 +144,7 @@ def render(
     if fmt == "json":
         emit_json({"world": w.name, "output": str(path), "subdivisions": len(w.cells)})
     else:
-        out_console().print(f"wrote {path} ({w.name}, {len(w.cells)} subdivisions)")
+        out_console().print(f"wrote {path} ({w.name}, {len(w.cells)} convex subdivisions)")
 
 
 @world.command("map")
