@@ -59,7 +59,7 @@ def _normalise_arcs(value: Any) -> Any:
     if isinstance(value, list | tuple):
         out: dict[Any, int] = {}
         for index, item in enumerate(value):
-            if not isinstance(item, str):
+            if not isinstance(item, str) or not item:
                 raise PydanticCustomError(
                     "arc_place_type",
                     "{message}",
@@ -173,6 +173,12 @@ class Transition(_Model):
     @classmethod
     def _weights_positive(cls, value: dict[str, int]) -> dict[str, int]:
         for place, weight in value.items():
+            if not place:
+                raise PydanticCustomError(
+                    "arc_place_empty",
+                    "{message}",
+                    {"message": "an arc names an empty place id; write the id of a place"},
+                )
             if weight < 1:
                 raise PydanticCustomError(
                     "arc_weight",

@@ -40,6 +40,7 @@ def _arc_schema(key: str) -> dict[str, Any]:
             {"type": "array", "items": {"type": "string", "minLength": 1}, "uniqueItems": True},
             {
                 "type": "object",
+                "propertyNames": {"minLength": 1},
                 "additionalProperties": {"type": "integer", "minimum": 1},
             },
             {"type": "null"},

@@ -1,15 +1,21 @@
 from __future__ import annotations
 
+import copy
 import functools
 import json
 from pathlib import Path
+from typing import Any
 
 import jsonschema
 import pytest
 import yaml
 from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from pydantic import ValidationError
 
 from smartloc.cli import main
+from smartloc.net.model import Net
 from smartloc.net.schema import net_json_schema, net_json_schema_text
 from tests.conftest import REPO
 from tests.net.golden.update import GOLDEN
@@ -103,3 +109,72 @@ def test_schema_command_unwritable(tmp_path: Path) -> None:
     result = CliRunner().invoke(main, ["schema", "-o", str(tmp_path / "no" / "s.json")])
     assert result.exit_code == 2
     assert "cannot write the file" in result.stderr
+
+
+# --------------------------------------------------------------------------- schema == model
+# The schema and the pydantic model must accept the same documents. One known difference:
+# JSON Schema calls 1.0 an integer, the model (strict) wants 1 — net check then says so.
+
+BASE = yaml.safe_load((GOLDEN / "valid_full.yaml").read_text(encoding="utf-8"))
+leaves = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-3, 3),
+    st.floats(-2, 2, allow_nan=False),
+    st.sampled_from(["", "Idle", "x y", "1", "plain", "behaviour"]),
+    st.lists(st.sampled_from(["Idle", "Busy", "", 1]), max_size=3),
+    st.dictionaries(st.sampled_from(["Idle", "Jobs", ""]), st.integers(-1, 3), max_size=2),
+)
+
+
+def _paths(node: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    out = [prefix]
+    if isinstance(node, dict):
+        for k, v in node.items():
+            out += _paths(v, (*prefix, k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            out += _paths(v, (*prefix, i))
+    return out
+
+
+PATHS = _paths(BASE)[1:]
+
+
+@st.composite
+def mutated_documents(draw: st.DrawFn) -> Any:
+    doc = copy.deepcopy(BASE)
+    for _ in range(draw(st.integers(1, 3))):
+        path = draw(st.sampled_from(PATHS))
+        parent = doc
+        for part in path[:-1]:
+            if not isinstance(parent, dict | list):
+                break
+            try:
+                parent = parent[part]
+            except (KeyError, IndexError, TypeError):
+                break
+        else:
+            if isinstance(parent, dict) and draw(st.booleans()):
+                key = draw(st.sampled_from(["extra", "evnt", "tokens", "capacity", "priority"]))
+                parent[key] = draw(leaves)
+            elif isinstance(parent, dict) or (
+                isinstance(parent, list) and isinstance(path[-1], int) and path[-1] < len(parent)
+            ):
+                parent[path[-1]] = draw(leaves)
+    return doc
+
+
+@settings(max_examples=300, deadline=None)
+@given(mutated_documents())
+def test_schema_and_model_accept_the_same_documents(doc: Any) -> None:
+    schema_ok = validator().is_valid(doc)
+    try:
+        Net.model_validate(doc)
+    except ValidationError as exc:
+        if schema_ok:  # only the whole-number float may pass the schema
+            for err in exc.errors():
+                assert err["type"] == "int_type", err
+                assert isinstance(err["input"], float) and err["input"].is_integer(), err
+        return
+    assert schema_ok, [e.message for e in validator().iter_errors(doc)]
