@@ -217,3 +217,23 @@ def test_show_pnml_matches_yaml(tmp_path: Path) -> None:
     a.pop("file")
     b.pop("file")
     assert a == b
+
+
+def test_check_pnml_files(tmp_path: Path) -> None:
+    from smartloc.net.io import save_net
+    from smartloc.net.model import Net
+
+    good = save_net(load_net_yaml(VALID), tmp_path / "good.pnml")
+    looping = Net.model_validate(
+        {"format": 1, "places": [{"id": "P1"}], "transitions": [{"id": "t1", "out": ["P1"]}]}
+    )
+    bad = save_net(looping, tmp_path / "bad.pnml")
+    code, out, _ = run("check", str(good), str(bad), "--format", "json")
+    assert code == 2
+    files = json.loads(out)["files"]
+    assert files[0]["valid"] is True
+    (error,) = files[1]["errors"]
+    assert error["element"] == "t1"
+    assert error["line"] is not None
+    assert "fires forever" in error["message"]
+    assert run("check", "--plain-pt", str(bad))[0] == 0
