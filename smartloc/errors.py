@@ -18,6 +18,7 @@ __all__ = [
     "FormulaError",
     "InputFileError",
     "InvalidMarkingError",
+    "LemSetFileError",
     "LivelockError",
     "MapFileError",
     "NetFileError",
@@ -160,6 +161,10 @@ class ConfigError(InputFileError):
 
 class MapFileError(InputFileError):
     """A map file (ROS map YAML and its image, wean.dat, a map image) is invalid."""
+
+
+class LemSetFileError(InputFileError):
+    """A LEM set file (``smartloc lem build`` output, ``.npz``) is missing, damaged or too old."""
 
 
 class FormulaError(NetFileError):
