@@ -69,6 +69,7 @@ def _kidnap(text: str) -> KidnapEvent:
 @click.option("--kidnap", "kidnaps", multiple=True, metavar="T:X,Y,DEG",
               help="Scenario: carry the robot to (X, Y, DEG) at T s.")  # fmt: skip
 @click.option("--no-world-events", is_flag=True, help="Drop the world file's own events.")
+@click.option("--overwrite", is_flag=True, help="Replace the files of an earlier run in --out.")
 @click.option(
     "--out",
     "out_dir",
@@ -89,6 +90,7 @@ def sim(
     crowds: tuple[str, ...],
     kidnaps: tuple[str, ...],
     no_world_events: bool,
+    overwrite: bool,
     out_dir: Path,
     fmt: str,
 ) -> None:
@@ -131,7 +133,7 @@ def sim(
         )
     simulator = Simulator(world, options, seed=seed, people=people)
     if fmt == "json":
-        summary = write_simulation(simulator, steps, out_dir)
+        summary = write_simulation(simulator, steps, out_dir, overwrite=overwrite)
     else:
         from rich.progress import Progress
 
@@ -140,7 +142,11 @@ def sim(
         with Progress(console=err_console(), transient=True) as progress:
             task = progress.add_task(f"simulating {world.name}", total=steps)
             summary = write_simulation(
-                simulator, steps, out_dir, on_frame=lambda _f: progress.advance(task)
+                simulator,
+                steps,
+                out_dir,
+                on_frame=lambda _f: progress.advance(task),
+                overwrite=overwrite,
             )
     if fmt == "json":
         emit_json({"out": str(out_dir), **summary})

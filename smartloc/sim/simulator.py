@@ -27,6 +27,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
 
+from smartloc.errors import OutputFileError
 from smartloc.io.carmen import write_carmen
 from smartloc.io.records import LaserScan, OdometryReading, TruePose
 from smartloc.io.tum import write_tum
@@ -47,7 +48,7 @@ from smartloc.sim.sensors import (
 from smartloc.sim.world import KidnapEvent, SimWorld
 from smartloc.sources import Frame, MotionCommand, MotionMode
 
-__all__ = ["SimOptions", "SimSummary", "Simulator", "write_simulation"]
+__all__ = ["OUTPUT_FILES", "SimOptions", "SimSummary", "Simulator", "write_simulation"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -313,11 +314,19 @@ class Simulator:
         )
 
 
+#: The files :func:`write_simulation` writes, in this order.
+OUTPUT_FILES = (
+    "sim.log", "truth.tum", "odometry.tum", "frames.jsonl", "map.yaml", "map.pgm", "summary.json",
+)  # fmt: skip
+
+
 def write_simulation(
     sim: Simulator,
     frames: int,
     out_dir: str | Path,
     on_frame: Callable[[Frame], None] | None = None,
+    *,
+    overwrite: bool = False,
 ) -> dict[str, Any]:
     """Run ``frames`` frames and write the log files.
 
@@ -333,13 +342,26 @@ def write_simulation(
         frames: Number of frames to run.
         out_dir: The output folder.
         on_frame: Called with every frame (progress displays).
+        overwrite: Replace the files of an earlier run in ``out_dir``.
 
     Returns:
         The summary, plus the written file names under ``"files"``.
+
+    Raises:
+        OutputFileError: ``out_dir`` is a file, or holds an earlier run and ``overwrite`` is
+            not set (nothing is written then).
     """
     from smartloc.sources import write_frames_jsonl
 
     out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise OutputFileError(f"{out} is a file, not a folder; choose another --out")
+    existing = [name for name in OUTPUT_FILES if (out / name).exists()]
+    if existing and not overwrite:
+        raise OutputFileError(
+            f"{out} already holds a run ({', '.join(existing)}); nothing was written "
+            "(hint: choose another --out, or pass --overwrite)"
+        )
     out.mkdir(parents=True, exist_ok=True)
     records: list[OdometryReading | LaserScan | TruePose] = []
     stamps: list[float] = []
@@ -380,9 +402,6 @@ def write_simulation(
     write_frames_jsonl(out / "frames.jsonl", kept)
     write_ros_map(sim.grid, out / "map.yaml", overwrite=True)
     summary = sim.summary().to_dict()
-    summary["files"] = [
-        "sim.log", "truth.tum", "odometry.tum", "frames.jsonl", "map.yaml", "map.pgm",
-        "summary.json",
-    ]  # fmt: skip
+    summary["files"] = list(OUTPUT_FILES)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     return summary

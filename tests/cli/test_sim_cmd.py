@@ -93,3 +93,16 @@ def test_bad_scenario_options_exit_2(tmp_path: Path) -> None:
         code, text = run(["corridor", *args, "--out", str(tmp_path / "o")])
         assert code == 2, (args, text)
         assert "Traceback" not in text
+
+
+def test_an_earlier_run_is_never_overwritten_silently(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    assert run(["corridor", "--steps", "5", "--out", str(out)])[0] == 0
+    before = (out / "sim.log").read_bytes()
+    code, text = run(["corridor", "--steps", "7", "--seed", "1", "--out", str(out)])
+    assert code == 2 and "--overwrite" in text
+    assert (out / "sim.log").read_bytes() == before
+    code, _ = run(["corridor", "--steps", "7", "--seed", "1", "--out", str(out), "--overwrite"])
+    assert code == 0 and (out / "sim.log").read_bytes() != before
+    (tmp_path / "file").write_text("x")
+    assert run(["corridor", "--out", str(tmp_path / "file")])[0] == 2
