@@ -431,12 +431,18 @@ def load_yaml(
         )
     if not isinstance(data, dict):
         mark = Mark.of(node)
+        hint = top_level_hint
+        if isinstance(source, str) and isinstance(data, str) and data.endswith((".yaml", ".yml")):
+            hint = (
+                "this looks like a file name: pass a pathlib.Path to read a file (a str is"
+                " YAML text)"
+            )
         raise error_cls.single(
             f"the top level must be a mapping of keys, got {describe_value(data)}",
             file=name,
             line=mark.line,
             column=mark.column,
-            hint=top_level_hint,
+            hint=hint,
         )
     return LocatedYaml(
         data=data,

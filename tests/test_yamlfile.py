@@ -242,3 +242,9 @@ def test_docstring_examples() -> None:
     result = doctest.testmod(module)
     assert result.attempted > 0
     assert result.failed == 0
+
+
+def test_str_file_name_hint() -> None:
+    with pytest.raises(ConfigError) as info:
+        load_yaml("robot.yaml")
+    assert "pass a pathlib.Path" in info.value.diagnostics[0].hint
