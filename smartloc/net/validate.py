@@ -42,9 +42,9 @@ __all__ = ["check_net", "ensure_valid"]
 
 
 def _did_you_mean(name: str, known: list[str]) -> str:
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.5)
+    close = difflib.get_close_matches(name, known, n=3, cutoff=0.5)
     if close:
-        return f"did you mean {close[0]!r}?"
+        return f"did you mean {' or '.join(repr(c) for c in close)}?"
     if not known:
         return "the net has no places; add one under `places`"
     shown = ", ".join(known[:12]) + (", ..." if len(known) > 12 else "")
