@@ -203,7 +203,9 @@ class MonteCarloLocalizer:
         )
         # The belief after the measurement is the weighted set; resampling and injection only
         # prepare the next cycle, so the estimate and v(s) are taken before them.
-        self._posterior = (self.particles.copy(), self.weights.copy())
+        # In tracking nothing is injected and the resampled set describes the same belief.
+        if self.mode == "global":
+            self._posterior = (self.particles.copy(), self.weights.copy())
         if ess < o.resample_threshold * len(self.particles):
             self._resample()
 
@@ -328,8 +330,8 @@ class MonteCarloLocalizer:
     def estimate(self) -> Estimate:
         """Pose (mean or max-probability sample), covariance, samples and figures.
 
-        After an update these describe the weighted samples before resampling (the
-        posterior); samples injected for the next cycle do not count in v(s).
+        In global mode, after an update, these describe the weighted samples before
+        resampling (the posterior): samples injected for the next cycle do not count in v(s).
         """
         cov = self.covariance()
         spread_m2 = float(cov[0, 0] + cov[1, 1])
