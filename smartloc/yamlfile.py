@@ -29,6 +29,7 @@ This module imports only :mod:`smartloc.errors`, PyYAML and pydantic.
 from __future__ import annotations
 
 import difflib
+import re
 import types
 import typing
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -622,8 +623,14 @@ def _plain_message(
         return f"required key {key!r} is missing", hint, False
     if kind in _TYPE_WORDS:
         return f"expected {_TYPE_WORDS[kind]}, got {got}", _TYPE_HINTS.get(kind, ""), False
-    if kind == "literal_error":
-        return f"expected {ctx.get('expected', 'one of the allowed values')}, got {got}", "", False
+    if kind in ("literal_error", "enum"):
+        expected = str(ctx.get("expected", "one of the allowed values"))
+        hint = ""
+        if isinstance(value, str):
+            allowed = re.findall(r"'([^']*)'", expected)
+            close = difflib.get_close_matches(value, allowed, n=1, cutoff=0.6)
+            hint = f"did you mean {close[0]!r}?" if close else ""
+        return f"expected {expected}, got {got}", hint, False
     if kind == "string_too_short":
         return "must not be empty", "write at least one character", False
     if kind == "string_too_long":
@@ -637,8 +644,6 @@ def _plain_message(
         }[kind]
         bound = next(iter(ctx.values()), "?")
         return f"must be {sign} {bound}, got {got}", "", False
-    if kind == "enum":
-        return f"expected {ctx.get('expected', 'one of the allowed values')}, got {got}", "", False
     if kind == "value_error":
         text = str(ctx.get("error", err["msg"]))
         return _split_hint(text)
