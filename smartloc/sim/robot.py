@@ -5,13 +5,15 @@ robot does not enter walls or people: when the end of a step would come within i
 an obstacle it only turns in place (a bumper stop), and the odometry sees only what the wheels
 did.
 
-Odometry (:class:`Odometry`): each step's true motion is split into ``rot1, trans, rot2``
-(Thrun, Burgard, Fox, *Probabilistic Robotics*, Table 5.6, the "odometry motion model") and
-corrupted with zero-mean Gaussian noise of variance ``α1 rot1² + α2 trans²`` (rotations) and
-``α3 trans² + α4 (rot1² + rot2²)`` (translation) [R]; on top, a slow systematic drift: a wheel
-scale error (``trans × (1 + scale_error)``) and a heading bias per metre driven [G]. The
-odometry pose is the chain of the noisy increments, so it drifts away from the truth like a
-real robot's, and a kidnapping (teleport) is invisible to it.
+Odometry (:class:`Odometry`): the true motion of each odometry period (``1 / rate_hz``, 10 Hz
+[G]) is split into ``rot1, trans, rot2`` (Thrun, Burgard, Fox, *Probabilistic Robotics*,
+Table 5.6, the "odometry motion model") and corrupted with zero-mean Gaussian noise of variance
+``α1 rot1² + α2 trans²`` (rotations) and ``α3 trans² + α4 (rot1² + rot2²)`` (translation)
+[R]; on top, a slow systematic drift: a wheel scale error (``trans × (1 + scale_error)``) and a
+heading bias per metre driven [G]. Inside a period the odometry follows the wheels exactly from
+the last noisy update, so the noise does not depend on the sensor rates. The odometry pose is
+the chain of the noisy increments, so it drifts away from the truth like a real robot's, and a
+kidnapping (teleport) is invisible to it.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from smartloc.se2 import Pose2D, compose, wrap_angle
+from smartloc.se2 import Pose2D, between, compose, wrap_angle
 
 __all__ = ["DiffDrive", "Odometry", "OdometryNoise", "arc_motion"]
 
@@ -39,6 +41,14 @@ class OdometryNoise(BaseModel):
     scale_error: float = Field(0.01, description="Systematic wheel scale error (0.01 = +1 %).")
     heading_drift_rad_per_m: float = Field(
         0.004, description="Systematic heading bias per metre driven, rad/m."
+    )
+    rate_hz: float = Field(
+        10.0,
+        gt=0,
+        description=(
+            "Noisy odometry updates per second [G]: the noise model is applied to each "
+            "period's motion, so its size does not depend on the sensor rates."
+        ),
     )
 
 
@@ -78,6 +88,40 @@ class Odometry:
     noise: OdometryNoise
     rng: np.random.Generator
     pose: Pose2D = field(default_factory=lambda: Pose2D(0.0, 0.0, 0.0))
+    _anchor_truth: Pose2D | None = None
+    _anchor_pose: Pose2D = field(default_factory=lambda: Pose2D(0.0, 0.0, 0.0))
+    _anchor_time: float = 0.0
+
+    def rebase(self, truth: Pose2D, t: float) -> None:
+        """Start a new odometry period at ``truth`` (the start, or after a kidnapping)."""
+        self._anchor_truth = truth
+        self._anchor_pose = self.pose
+        self._anchor_time = t
+
+    def advance(self, t: float, truth: Pose2D) -> Pose2D:
+        """The odometry pose at time ``t`` for the true pose ``truth``.
+
+        The motion of each odometry period (``1 / noise.rate_hz``) gets one noisy update;
+        inside a period the pose follows the true motion exactly from the last update.
+
+        Args:
+            t: Time, seconds (non-decreasing).
+            truth: The true pose at ``t``.
+
+        Returns:
+            The odometry pose.
+        """
+        if self._anchor_truth is None:
+            self.rebase(truth, t)
+            return self.pose
+        if t - self._anchor_time >= 1.0 / self.noise.rate_hz - 1e-9:
+            self.pose = self._anchor_pose
+            self.update(self._anchor_truth, truth)
+            self.rebase(truth, t)
+        else:
+            rel = between(self._anchor_truth.as_array(), truth.as_array())
+            self.pose = Pose2D.from_array(compose(self._anchor_pose.as_array(), rel))
+        return self.pose
 
     def update(self, before: Pose2D, after: Pose2D) -> Pose2D:
         """Add the motion from ``before`` to ``after`` (true poses) with noise.

@@ -154,6 +154,7 @@ class Simulator:
             max_turn_rate=math.radians(o.robot_max_turn_rate_dps),
         )
         self.odometry = Odometry(o.odometry, self._rng["odometry"])
+        self.odometry.rebase(self.robot.pose, 0.0)
         self.crowd = Crowd(world, self.n_people, children["people"], self.planner, radius)
         self.controller = MotionController(
             options=o.motion,
@@ -232,7 +233,7 @@ class Simulator:
             self.bumps += 1
         self.distance += math.hypot(new.x - truth.x, new.y - truth.y)
         self.robot.pose = new
-        self.odometry.update(truth, new)
+        self.odometry.advance(t_next, new)
         self.crowd.step(self.time, dt, (new.x, new.y))
         self.time = t_next
         while (
@@ -241,6 +242,7 @@ class Simulator:
         ):
             ev = self._kidnaps[self._next_kidnap]
             self.robot.pose = Pose2D(ev.to[0], ev.to[1], float(wrap_angle(math.radians(ev.to[2]))))
+            self.odometry.rebase(self.robot.pose, self.time)  # the wheels felt nothing
             self._next_kidnap += 1
             self.kidnaps += 1
 

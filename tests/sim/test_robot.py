@@ -98,3 +98,28 @@ def test_noise_free_odometry_tracks_any_command_sequence(commands: list, start: 
     got = odo.pose.as_array()
     np.testing.assert_allclose(got[:2], rel[:2], atol=1e-7)
     assert abs(math.remainder(got[2] - rel[2], 2 * math.pi)) < 1e-7
+
+
+def test_noise_is_applied_per_odometry_period_not_per_step() -> None:
+    """Many small steps or one step per period: the same noisy odometry at period ends."""
+    noise = OdometryNoise(rate_hz=10.0)
+    fine = Odometry(noise, np.random.default_rng(7))
+    coarse = Odometry(noise, np.random.default_rng(7))
+    truth = Pose2D(1.0, 2.0, 0.3)
+    fine.rebase(truth, 0.0)
+    coarse.rebase(truth, 0.0)
+    for k in range(1, 301):  # 30 s at 100 steps per second, an arc
+        truth = arc_motion(truth, 0.5, 0.2, 0.01)
+        fine.advance(k * 0.01, truth)
+        if k % 10 == 0:
+            coarse.advance(k * 0.01, truth)
+            np.testing.assert_allclose(fine.pose.as_array(), coarse.pose.as_array(), atol=1e-9)
+    assert fine.pose != Pose2D.from_array(between(np.array([1.0, 2.0, 0.3]), truth.as_array()))
+
+
+def test_inside_a_period_the_odometry_follows_the_wheels() -> None:
+    odo = Odometry(OdometryNoise(rate_hz=1.0), np.random.default_rng(0))
+    odo.rebase(Pose2D(0.0, 0.0, 0.0), 0.0)
+    assert odo.advance(0.5, Pose2D(0.25, 0.0, 0.0)) == Pose2D(0.25, 0.0, 0.0)
+    noisy = odo.advance(1.0, Pose2D(0.5, 0.0, 0.0))
+    assert noisy != Pose2D(0.5, 0.0, 0.0)
