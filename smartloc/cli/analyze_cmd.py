@@ -83,6 +83,23 @@ def _print_report(report: AnalysisReport, show_liveness: bool) -> None:
         console.print(Text(f"{kind}-invariants ({len(invs)}):", style="bold"))
         for inv in invs:
             console.print(f"  {inv.equation()}", markup=False, highlight=False)
+    if report.siphons is not None:
+        sr = report.siphons
+        console.print(
+            Text(
+                f"minimal siphons: {len(sr.siphons)}, minimal traps: {len(sr.traps)};"
+                f" every siphon holds a marked trap (Commoner): {'yes' if sr.commoner else 'no'}"
+                + (" -> no deadlock (ordinary net)" if sr.deadlock_free_by_commoner else ""),
+                style="bold",
+            )
+        )
+        for siphon in sr.siphons_without_marked_trap[:10]:
+            empty = " (empty at start)" if siphon in sr.unmarked_siphons else ""
+            console.print(
+                f"  siphon without a marked trap: {{{' '.join(siphon)}}}{empty}",
+                markup=False,
+                highlight=False,
+            )
     for note in report.notes:
         err_console().print(f"note: {note}", markup=False, highlight=False)
 
@@ -122,6 +139,7 @@ def _progress_display(enabled: bool) -> Iterator[Callable[[ProgressInfo], None] 
     help="Stop exploring after about this many seconds (partial answer).",
 )
 @click.option("--no-invariants", is_flag=True, help="Do not report P- and T-invariants.")
+@click.option("--no-siphons", is_flag=True, help="Do not compute minimal siphons and traps.")
 @click.option(
     "--max-invariant-rows",
     type=click.IntRange(min=1),
@@ -151,6 +169,7 @@ def analyze(
     max_states: int | None,
     time_budget: float | None,
     no_invariants: bool,
+    no_siphons: bool,
     max_invariant_rows: int,
     max_coverability_nodes: int,
     max_paths: int,
@@ -178,6 +197,7 @@ def analyze(
         max_states=max_states,
         time_budget=time_budget,
         invariants=not no_invariants,
+        siphons=not no_siphons,
         max_invariant_rows=max_invariant_rows,
         max_coverability_nodes=max_coverability_nodes,
         max_paths=max_paths,

@@ -3,8 +3,9 @@
 :func:`analyze_net` runs, in order: P-invariants (Farkas) and the structural bounds they give,
 Karp-Miller coverability when some place has no structural bound (an unbounded net stops
 here, with a pumping witness per unbounded place), the reachability graph, the behavioural
-analysis on it, and T-invariants. Each step's limit is an option; a step that hits its limit
-is reported as such, never silently dropped.
+analysis on it, T-invariants, and minimal siphons and traps (Commoner's condition). Each
+step's limit is an option; a step that hits its limit is reported as such, never silently
+dropped.
 
 Example:
     >>> from smartloc.net.model import Net
@@ -43,6 +44,7 @@ from smartloc.net.invariants import (
     t_invariants,
 )
 from smartloc.net.reachability import ProgressInfo, explore
+from smartloc.net.siphons import DEFAULT_MAX_SEARCH_NODES, SiphonReport, siphon_report
 
 __all__ = ["AnalysisReport", "AnalyzeOptions", "analyze_net"]
 
@@ -68,6 +70,12 @@ class AnalyzeOptions(BaseModel):
     )
     max_coverability_nodes: int = Field(
         DEFAULT_MAX_NODES, ge=1, description="Karp-Miller node budget (nodes) [G]."
+    )
+    siphons: bool = Field(
+        True, description="Compute minimal siphons and traps and Commoner's condition."
+    )
+    max_siphon_nodes: int = Field(
+        DEFAULT_MAX_SEARCH_NODES, ge=1, description="Siphon/trap search budget (sets) [G]."
     )
     max_paths: int = Field(
         10, ge=0, description="Deadlocks shown with a shortest path (count) [G]."
@@ -103,6 +111,7 @@ class AnalysisReport:
         unbounded: Per unbounded place, its pumping witness.
         p_invariants: Minimal semi-positive P-invariants (``None``: not computed).
         t_invariants: Minimal semi-positive T-invariants (``None``: not computed).
+        siphons: Minimal siphons and traps and Commoner's condition (``None``: not computed).
         notes: Why something is missing or partial.
         seconds: Total wall-clock time (s).
         explore_seconds: Time of the reachability graph alone (s).
@@ -129,6 +138,7 @@ class AnalysisReport:
     unbounded: tuple[PumpingWitness, ...] = ()
     p_invariants: tuple[Invariant, ...] | None = None
     t_invariants: tuple[Invariant, ...] | None = None
+    siphons: SiphonReport | None = None
     notes: list[str] = field(default_factory=list)
     seconds: float = 0.0
     explore_seconds: float = 0.0
@@ -163,6 +173,7 @@ class AnalysisReport:
                 if self.t_invariants is None
                 else [inv.to_dict() for inv in self.t_invariants],
             },
+            "siphons": None if self.siphons is None else self.siphons.to_dict(),
             "notes": self.notes,
             "seconds": round(self.seconds, 6),
             "explore_seconds": round(self.explore_seconds, 6),
@@ -199,6 +210,12 @@ def analyze_net(
     tinv: tuple[Invariant, ...] | None = None
     if opts.invariants:
         tinv = _try(lambda: t_invariants(cnet, max_rows=opts.max_invariant_rows), notes)
+    siphons: SiphonReport | None = None
+    if opts.siphons:
+        try:
+            siphons = siphon_report(cnet, max_nodes=opts.max_siphon_nodes)
+        except AnalysisLimitError as exc:
+            notes.append(f"siphons and traps not computed: {exc}")
     bounds = structural_bounds(cnet, pinv if pinv is not None else ())
     if not opts.invariants:
         pinv = None
@@ -214,6 +231,7 @@ def analyze_net(
                 unbounded=km.witnesses(),
                 p_invariants=pinv,
                 t_invariants=tinv,
+                siphons=siphons,
                 notes=[
                     *notes,
                     "the net is unbounded (Karp-Miller): no reachability graph is built",
@@ -269,6 +287,7 @@ def analyze_net(
         liveness=dict(zip(graph.transitions, ga.liveness, strict=True)),
         p_invariants=pinv,
         t_invariants=tinv,
+        siphons=siphons,
         notes=notes,
         seconds=time.perf_counter() - start,
         explore_seconds=graph.seconds,

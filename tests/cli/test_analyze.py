@@ -58,6 +58,13 @@ def test_json_report_has_every_field(tmp_path: Path) -> None:
         "enter_b + leave_b",
     ]
     assert data["seconds"] >= 0
+    siphons = data["siphons"]
+    assert {tuple(x) for x in siphons["siphons"]} == {
+        ("idle_a", "crit_a"),
+        ("idle_b", "crit_b"),
+        ("crit_a", "crit_b", "lock"),
+    }
+    assert siphons["commoner"] is True and siphons["deadlock_free_by_commoner"] is True
 
 
 def test_text_report_and_liveness(tmp_path: Path) -> None:
@@ -66,6 +73,7 @@ def test_text_report_and_liveness(tmp_path: Path) -> None:
     assert "states" in result.stdout and "3" in result.stdout
     assert "crit_a + crit_b + lock = 1" in result.stdout
     assert "enter_a: L4" in result.stdout
+    assert "every siphon holds a marked trap (Commoner): yes" in result.stdout
 
 
 def test_unbounded_net_is_reported_with_its_pump(tmp_path: Path) -> None:
