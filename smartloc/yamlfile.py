@@ -225,10 +225,11 @@ def _syntax_diagnostic(exc: yaml.YAMLError, filename: str | None) -> Diagnostic:
     return Diagnostic(message=f"YAML syntax error: {exc}", file=filename)
 
 
-#: Deepest nesting accepted (smartloc files need a handful of levels).
+#: Deepest nesting accepted by default (smartloc files need a handful of levels) [G].
 MAX_DEPTH = 100
 
-#: Most values a document may expand to through aliases (refuses "billion laughs" files).
+#: Most values a document may expand to through aliases by default (refuses "billion laughs"
+#: files) [G].
 MAX_EXPANDED_NODES = 1_000_000
 
 
@@ -257,8 +258,11 @@ def _expanded_size(node: yaml.Node, memo: dict[int, int]) -> int:
 class _Walker:
     """Records the marks of a composed node tree and finds duplicate keys."""
 
-    def __init__(self, loader: yaml.SafeLoader, filename: str | None) -> None:
+    def __init__(
+        self, loader: yaml.SafeLoader, filename: str | None, limits: tuple[int, int]
+    ) -> None:
         self.loader = loader
+        self.max_depth = limits[0]
         self.filename = filename
         self.values: dict[KeyPath, Mark] = {}
         self.keys: dict[KeyPath, Mark] = {}
@@ -289,11 +293,11 @@ class _Walker:
         if id(node) in self._seen:  # an alias: already walked where the anchor was defined
             return
         self._seen.add(id(node))
-        if len(path) > MAX_DEPTH:
+        if len(path) > self.max_depth:
             mark = Mark.of(node)
             raise _TooComplexError(
                 Diagnostic(
-                    message=f"the document is nested more than {MAX_DEPTH} levels deep",
+                    message=f"the document is nested more than {self.max_depth} levels deep",
                     file=self.filename,
                     line=mark.line,
                     column=mark.column,
@@ -337,7 +341,7 @@ _FAST_LOADER: type[yaml.SafeLoader] | None = getattr(yaml, "CSafeLoader", None)
 
 
 def _compose(
-    text: str, name: str | None, loader_cls: type[yaml.SafeLoader]
+    text: str, name: str | None, loader_cls: type[yaml.SafeLoader], limits: tuple[int, int]
 ) -> tuple[yaml.Node, _Walker, Any] | None:
     """Compose, walk and construct the single document (``None`` when there is none).
 
@@ -349,13 +353,13 @@ def _compose(
         node = loader.get_single_node()
         if node is None:
             return None
-        walker = _Walker(loader, name)
+        walker = _Walker(loader, name, limits)
         walker.walk(node, ())
-        if _expanded_size(node, {}) > MAX_EXPANDED_NODES:
+        if _expanded_size(node, {}) > limits[1]:
             mark = Mark.of(node)
             raise _TooComplexError(
                 Diagnostic(
-                    message=f"the document expands to more than {MAX_EXPANDED_NODES:,} values"
+                    message=f"the document expands to more than {limits[1]:,} values"
                     " through aliases",
                     file=name,
                     line=mark.line,
@@ -375,6 +379,8 @@ def load_yaml(
     error_cls: type[InputFileError] = ConfigError,
     top_level_hint: str = "write `key: value` lines at the top level",
     defer_duplicates: bool = False,
+    max_depth: int = MAX_DEPTH,
+    max_expanded_nodes: int = MAX_EXPANDED_NODES,
 ) -> LocatedYaml:
     """Load one YAML document safely, with the location of every key and value.
 
@@ -386,6 +392,8 @@ def load_yaml(
         defer_duplicates: Do not raise for repeated keys; record them in
             :attr:`LocatedYaml.duplicates` (the data keeps the last value, as YAML does) so
             they are reported together with the validation errors.
+        max_depth: Deepest nesting accepted (levels) [G].
+        max_expanded_nodes: Most values the document may expand to through aliases [G].
 
     Returns:
         The document with its marks. The top level is always a mapping.
@@ -396,15 +404,16 @@ def load_yaml(
             repeats a key in a mapping. All duplicate keys are reported together.
     """
     text, name = _read_source(source, filename, error_cls)
+    limits = (max_depth, max_expanded_nodes)
     try:
-        composed = _compose(text, name, _FAST_LOADER or yaml.SafeLoader)
+        composed = _compose(text, name, _FAST_LOADER or yaml.SafeLoader, limits)
     except _TooComplexError as exc:
         raise error_cls([exc.diagnostic]) from None
     except (yaml.YAMLError, RecursionError) as first:
         # Parse again with the pure-Python loader: its messages are the ones documented and
         # tested, whether or not libyaml is installed (and it may accept what libyaml refuses).
         try:
-            composed = _compose(text, name, yaml.SafeLoader)
+            composed = _compose(text, name, yaml.SafeLoader, limits)
         except yaml.YAMLError as exc:
             raise error_cls([_syntax_diagnostic(exc, name)]) from None
         except _TooComplexError as exc:

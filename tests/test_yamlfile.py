@@ -248,3 +248,12 @@ def test_str_file_name_hint() -> None:
     with pytest.raises(ConfigError) as info:
         load_yaml("robot.yaml")
     assert "pass a pathlib.Path" in info.value.diagnostics[0].hint
+
+
+def test_limits_are_configurable() -> None:
+    text = "a: [[[1]]]\n"
+    assert load_yaml(text).data == {"a": [[[1]]]}
+    with pytest.raises(ConfigError, match="nested more than 2 levels"):
+        load_yaml(text, max_depth=2)
+    with pytest.raises(ConfigError, match="more than 3 values"):
+        load_yaml(text, max_expanded_nodes=3)
