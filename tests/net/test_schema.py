@@ -17,8 +17,10 @@ from pydantic import ValidationError
 from smartloc.cli import main
 from smartloc.net.model import Net
 from smartloc.net.schema import net_json_schema, net_json_schema_text
+from smartloc.net.yaml_io import dump_net_yaml
 from tests.conftest import REPO
 from tests.net.golden.update import GOLDEN
+from tests.net.test_yaml_io import valid_nets
 
 COMMITTED = REPO / "docs" / "net.schema.json"
 
@@ -178,3 +180,10 @@ def test_schema_and_model_accept_the_same_documents(doc: Any) -> None:
                 assert isinstance(err["input"], float) and err["input"].is_integer(), err
         return
     assert schema_ok, [e.message for e in validator().iter_errors(doc)]
+
+
+@settings(max_examples=100, deadline=None)
+@given(valid_nets())
+def test_everything_smartloc_writes_passes_the_schema(net: Net) -> None:
+    data = yaml.safe_load(dump_net_yaml(net))
+    assert [e.message for e in validator().iter_errors(data)] == []
