@@ -211,7 +211,7 @@ def _cycle_overhead(cycles: int, hough: bool, seed: int) -> dict[str, Any]:
 
 
 def _hough(repeat: int, seed: int) -> dict[str, Any]:
-    from smartloc_hough_gate.hough import detect_lines
+    from smartloc.features.hough import detect_lines
 
     scan = corridor_scan(361, seed)
     out: dict[str, Any] = {
