@@ -483,6 +483,7 @@ def explore(
     Raises:
         UnboundedNetError: Karp-Miller proved the net unbounded (names the places and a
             firing sequence pumping each).
+        AnalysisLimitError: A place without a known bound outgrew 63 bits.
         ValueError: ``max_states`` is less than 1.
     """
     start = time.perf_counter()
@@ -502,9 +503,9 @@ def explore(
             return result
         place = result
         if bits[place] >= _MAX_FIELD_BITS:
-            raise UnboundedNetError(
-                [(cnet.places[place], (), (), False)],
-                net=cnet.net.name,
+            raise AnalysisLimitError(
+                f"place {cnet.places[place]!r} would hold 2^63 tokens or more",
+                hint="the net is very likely unbounded; set --max-states or a capacity",
             )
         bits[place] = min(_MAX_FIELD_BITS, 2 * bits[place])
 
