@@ -23,6 +23,7 @@ localizers:
       motion: {alpha1: 0.01, alpha2: 0.01, alpha3: 0.01, alpha4: 0.01}
       raycast_method: edt
       global_tempering: 0.05
+      refine_steps: [0.05, 1.0]
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:

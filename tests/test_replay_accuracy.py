@@ -2,8 +2,8 @@
 
 Tracking runs the whole log (910 scans); global localization runs from the start scans where
 an untempered 20,000-sample filter converged on a look-alike office 14 to 29 m away (90, 360,
-450). The issue's full tracking bar (median <= 0.04 m, p95 <= 0.10 m) is not reached yet; the
-test holds the measured level (docs/benchmarks.md) so a regression shows.
+450). The bars are the issue's: tracking median <= 0.04 m, p95 <= 0.10 m, max <= 0.30 m and
+no absolute pose more than 0.5 m off; global: absolute within 60 scans, then below 0.3 m.
 """
 
 from __future__ import annotations
@@ -32,8 +32,8 @@ def test_intel_tracking_over_the_whole_log() -> None:
     assert s["cycles"] == 910
     assert s["wrong_absolute_poses"] == 0
     assert s["position_error_m"]["max"] <= 0.30
-    assert s["position_error_m"]["median"] <= 0.065
-    assert s["position_error_m"]["p95"] <= 0.15
+    assert s["position_error_m"]["median"] <= 0.04
+    assert s["position_error_m"]["p95"] <= 0.10
     assert s["heading_error_deg"]["median"] <= 1.0
     assert s["pose_source_share"]["localizer"] >= 0.95
 

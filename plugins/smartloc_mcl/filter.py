@@ -97,6 +97,11 @@ class MonteCarloLocalizer:
         self._figures: dict[str, float] = {}
         self._best_zhat: tuple[FloatArray, FloatArray, FloatArray, float] | None = None
         self._posterior: tuple[FloatArray, FloatArray] | None = None
+        self._refined: FloatArray | None = None
+        if options.refine_steps is not None and self._log_table is None:
+            self._log_table, self._log_outside = endpoint_log_table(
+                likelihood_field(grid, options.likelihood_field)
+            )
         # A filter started at a known pose keeps tracking through the net's first
         # ``samples: global`` request (the start marking is "not yet localized" before any scan
         # was judged); from its first update on, every request is followed.
@@ -137,6 +142,7 @@ class MonteCarloLocalizer:
         """Move every sample by a noisy copy of the odometry motion."""
         del frame
         self._posterior = None
+        self._refined = None
         self.particles = sample_odometry_motion(
             self.particles, np.asarray(motion), self.options.motion, self.rng
         )
@@ -194,7 +200,10 @@ class MonteCarloLocalizer:
             self._best_zhat = (z, angles, np.asarray(zhat[best], dtype=np.float64), max_range)
         else:
             self._best_zhat = None
-        if self.options.estimate == "mean" or self._best_zhat is None:
+        self._refined = None
+        if o.refine_steps is not None:
+            self._refined = self._refine(self._estimate_pose(), scan, offset)
+        if self.options.estimate == "mean" or self._best_zhat is None or self._refined is not None:
             pose = self._estimate_pose()
             zh = self.raycaster.ranges(compose(pose, offset)[None, :], angles, max_range)[0]
             self._best_zhat = (z, angles, np.asarray(zh, dtype=np.float64), max_range)
@@ -208,6 +217,39 @@ class MonteCarloLocalizer:
             self._posterior = (self.particles.copy(), self.weights.copy())
         if ess < o.resample_threshold * len(self.particles):
             self._resample()
+
+    def _refine(self, pose: FloatArray, scan: LaserScan, offset: FloatArray) -> FloatArray:
+        """The estimate moved to the best likelihood-field score of all beams nearby.
+
+        The paper's 27-candidate search (ALGORITHMS II.3) on the likelihood field: the
+        3 x 3 x 3 grid of poses around the current one with steps ``refine_steps``; move to
+        the best and repeat, halving the steps when the centre wins, until they fall below
+        ``refine_min_steps`` or after ``refine_iterations`` rounds [G].
+        """
+        o = self.options
+        assert o.refine_steps is not None
+        z = np.asarray(scan.ranges, dtype=np.float64)
+        angles = np.asarray(scan.angles, dtype=np.float64)
+        steps = np.array([o.refine_steps[0], o.refine_steps[0], math.radians(o.refine_steps[1])])
+        floor = np.array(
+            [o.refine_min_steps[0], o.refine_min_steps[0], math.radians(o.refine_min_steps[1])]
+        )
+        grid = np.stack(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij"), -1)
+        grid = grid.reshape(-1, 3).astype(np.float64)
+        centre = 13  # index of (0, 0, 0)
+        best = np.asarray(pose, dtype=np.float64).copy()
+        for _ in range(o.refine_iterations):
+            candidates = best[None, :] + grid * steps[None, :]
+            score = self._field_log_weights(compose(candidates, offset), z, angles)
+            k = int(np.argmax(score))
+            if k == centre or score[k] <= score[centre]:
+                steps = steps / 2.0
+                if np.all(steps < floor):
+                    break
+            else:
+                best = candidates[k]
+        best[2] = float(wrap_angle(best[2]))
+        return best
 
     def _field_log_weights(
         self, laser_poses: FloatArray, z: FloatArray, angles: FloatArray
@@ -306,6 +348,8 @@ class MonteCarloLocalizer:
         return self.particles, self.weights
 
     def _estimate_pose(self) -> FloatArray:
+        if self._refined is not None:
+            return self._refined
         particles, w = self._belief()
         if self.options.estimate == "max_weight":
             return np.asarray(particles[int(np.argmax(w))], dtype=np.float64)
@@ -360,6 +404,7 @@ class MonteCarloLocalizer:
         # continue from the belief after the last measurement (not the injected set)
         self.particles, self.weights = self._belief()
         self._posterior = None
+        self._refined = None
         o = self.options
         self.mode = mode
         n = len(self.particles)
@@ -380,6 +425,7 @@ class MonteCarloLocalizer:
         std = np.sqrt(np.clip(np.diag(np.asarray(covariance, dtype=np.float64)), 1e-8, None))
         self.mode = "tracking"
         self._posterior = None
+        self._refined = None
         self.particles = self._around(
             np.asarray(pose, dtype=np.float64), std, self.options.tracking_samples
         )

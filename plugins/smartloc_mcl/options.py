@@ -121,6 +121,15 @@ class MclOptions(BaseModel):
         description="Published pose: the weighted mean of the samples (default; measured more "
         "accurate on the Intel log, see docs/mcl.md) or the maximum-probability sample [S].",
     )
+    refine_steps: tuple[float, float] | None = Field(
+        None,
+        description="Refine the published pose by the 27-candidate search on the likelihood "
+        "field with all beams, starting steps [metres, degrees]; None: no refinement [G].",
+    )
+    refine_min_steps: tuple[float, float] = Field(
+        (0.005, 0.1), description="Refinement stops below these steps [metres, degrees] [G]."
+    )
+    refine_iterations: int = Field(30, ge=1, description="Most refinement rounds [G].")
     reliability_tolerance: float = Field(
         0.10, gt=0, description="A beam agrees when |z - ẑ| < tolerance x ẑ (fraction) [S]."
     )

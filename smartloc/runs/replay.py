@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from smartloc.errors import ConfigError, UserError
 from smartloc.io.records import LaserScan, OdometryReading
@@ -70,6 +70,7 @@ localizers:
       motion: {alpha1: 0.01, alpha2: 0.01, alpha3: 0.01, alpha4: 0.01}
       raycast_method: edt
       global_tempering: 0.05
+      refine_steps: [0.05, 1.0]
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:
@@ -114,8 +115,20 @@ class ReplayOptions(BaseModel):
     map_resolution: float = Field(
         0.05, gt=0, description="Cell size of the map built from the reference, metres."
     )
+    map_hit_offset_cells: float = Field(
+        0.0,
+        ge=0,
+        description="Map from the reference: a hit counts this many cells beyond the measured "
+        "range (0 puts each endpoint in its own cell, what the likelihood field expects; 0.5 "
+        "makes ray casting unbiased, for RISF) [G].",
+    )
     stamp_tolerance: float = Field(
         0.05, ge=0, description="A scan's reference pose is interpolated within this many s."
+    )
+    primary_options: dict[str, Any] = Field(
+        default_factory=dict,
+        description="Options merged into the primary localizer's (validated by its model), "
+        "e.g. {'sensor_model': 'risf'} to compare sensor models on the same config.",
     )
 
 
@@ -209,8 +222,38 @@ def _with_options(part: ResolvedPart, **updates: Any) -> ResolvedPart:
     valid = {k: v for k, v in updates.items() if k in fields}
     if not valid:
         return part
-    options = type(part.options).model_validate({**part.options.model_dump(), **valid})
+    merged = part.options.model_dump()
+    for key, value in valid.items():
+        old = merged.get(key)
+        if isinstance(old, dict) and isinstance(value, dict):
+            merged[key] = {**old, **value}
+        else:
+            merged[key] = value
+    try:
+        options = type(part.options).model_validate(merged)
+    except ValidationError as exc:
+        raise ConfigError.single(
+            f"localizer {part.name!r}: {exc.errors()[0]['msg']} "
+            f"(at {'.'.join(str(p) for p in exc.errors()[0]['loc'])})",
+            hint="see the plugin's options with `smartloc plugins`",
+        ) from None
     return replace(part, options=options)
+
+
+def _override_primary(loaded: LoadedConfig, options: dict[str, Any]) -> LoadedConfig:
+    if not options:
+        return loaded
+    known = type(next(p for p in loaded.localizers if p.name == loaded.primary).options)
+    unknown = sorted(set(options) - set(known.model_fields))
+    if unknown:
+        raise ConfigError.single(
+            f"localizer {loaded.primary!r} has no option(s) {', '.join(unknown)}",
+            hint=f"known: {', '.join(sorted(known.model_fields))}",
+        )
+    parts = tuple(
+        _with_options(p, **options) if p.name == loaded.primary else p for p in loaded.localizers
+    )
+    return replace(loaded, localizers=parts)
 
 
 def _start_pose(loaded: LoadedConfig, initial: tuple[float, float, float] | None) -> LoadedConfig:
@@ -237,7 +280,12 @@ def _load_map(options: ReplayOptions, loaded: LoadedConfig, frames: Sequence[Fra
             "no map: give --map MAP (ROS yaml, image, wean.dat) or --reference TRAJ.tum to "
             "build the map from the reference poses"
         )
-    return reference_map(frames, ScanMapOptions(resolution=options.map_resolution))
+    return reference_map(
+        frames,
+        ScanMapOptions(
+            resolution=options.map_resolution, hit_offset_cells=options.map_hit_offset_cells
+        ),
+    )
 
 
 def _map_origin(options: ReplayOptions, loaded: LoadedConfig) -> str:
@@ -284,6 +332,7 @@ def replay(
     end = None if options.max_scans is None else options.start_scan + options.max_scans
     frames = all_frames[options.start_scan : end]
     loaded, registry = load_replay_config(options.config, options.log)
+    loaded = _override_primary(loaded, options.primary_options)
     grid = _load_map(options, loaded, all_frames)
     initial = options.initial_pose
     if initial is None and not options.global_localization and frames[0].truth is not None:

@@ -168,3 +168,30 @@ def test_kld_bound_grows_with_occupied_bins_and_beam_subset():
     sub = beam_subset(361, 4)
     assert sub[0] == 0 and sub[-1] == 360
     assert between(np.zeros(3), np.array([1.0, 0.0, 0.0]))[0] == 1.0
+
+
+def test_refinement_moves_an_offset_estimate_back_to_the_true_pose():
+    grid = _room()
+    truth = np.array([4.0, 2.5, 0.3])
+    start = (4.12, 2.42, 0.3 + math.radians(3.0))  # 14 cm and 3 degrees off
+    opts = MclOptions(
+        sensor_model="likelihood_field",
+        initial_pose=start,
+        initial_std=(0.001, 0.001, 0.0005),
+        tracking_samples=50,
+        refine_steps=(0.05, 1.0),
+        likelihood_field={"sigma_hit": 0.1},
+    )
+    mcl = MonteCarloLocalizer(opts, SetupContext(rng=np.random.default_rng(4), world_map=grid))
+    mcl.update(_scan(grid, truth, np.random.default_rng(5)), grid)
+    pose = mcl.estimate().pose
+    # within a cell of 5 cm (the field is sampled at cell centres)
+    assert math.hypot(pose.x - truth[0], pose.y - truth[1]) < 0.05
+    assert abs(pose.theta - truth[2]) < math.radians(1.0)
+    unrefined = MonteCarloLocalizer(
+        opts.model_copy(update={"refine_steps": None}),
+        SetupContext(rng=np.random.default_rng(4), world_map=grid),
+    )
+    unrefined.update(_scan(grid, truth, np.random.default_rng(5)), grid)
+    raw = unrefined.estimate().pose
+    assert math.hypot(raw.x - truth[0], raw.y - truth[1]) > 0.1

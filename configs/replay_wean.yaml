@@ -1,0 +1,41 @@
+# Global localization on the CMU Wean Hall log (no ground truth) with the classic wean.dat map.
+# The laser is 25 cm ahead of the robot centre (the CMU reader sets it on every scan).
+#   smartloc replay ../shared/data/laser/cmu-wean/robotdata1.log.gz \
+#       --map ../shared/data/laser/cmu-wean/wean.dat.gz --global \
+#       --config configs/replay_wean.yaml --out runs/wean
+format: 1
+name: replay_wean
+description: MCL (likelihood field) global localization on CMU Wean Hall
+net: smart_localization
+source:
+  plugin: recorded
+  options: {path: ../../shared/data/laser/cmu-wean/robotdata1.log.gz}
+localizers:
+  - plugin: mcl
+    options:
+      sensor_model: likelihood_field
+      estimate: mean
+      global_samples: 20000
+      tracking_samples: 2000
+      beams: 90
+      likelihood_field: {sigma_hit: 0.2}
+      motion: {alpha1: 0.02, alpha2: 0.02, alpha3: 0.02, alpha4: 0.02}
+      raycast_method: edt
+      global_tempering: 0.05
+      refine_steps: [0.05, 1.0]
+  - plugin: dead_reckoning
+pose_sources: {localizer: mcl, odometry: dead_reckoning}
+monitors:
+  - plugin: smart_monitors
+    options:
+      raycast_method: edt
+      reliability_min: 0.3
+      v_threshold_mm2: 1.0e5
+      corruption_mode: front
+behaviours:
+  - plugin: motion
+  - plugin: pose_source
+  - plugin: update_gate
+  - plugin: speech
+  - plugin: samples
+seed: 0
