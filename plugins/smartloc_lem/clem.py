@@ -6,7 +6,7 @@ the robot's current frame. The points are put in scan order (bearing round the r
 are found with the sliding EVR (:mod:`smartloc_lem.corners`), and the CLEM is drawn like a TLEM:
 each corner as its maximum error circle (``c·√a`` of its measurements' scatter), each other
 point as the circle of a single measurement at its range, and consecutive points closer than
-``max_gap_m`` joined by capsules (the line features) [G].
+``max_gap_m`` joined by capsules (the line features) [G], exactly as the ``visible`` TLEMs.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.se2 import between, transform_points
 from smartloc_lem.corners import CornerOptions, detect_corners, ellipse_axes
-from smartloc_lem.lemset import LemOptions, measurement_radius
+from smartloc_lem.lemset import LemOptions, scan_features
 from smartloc_lem.template import Features
 
 __all__ = ["ClemOptions", "accumulate", "build_clem"]
@@ -33,7 +33,6 @@ class ClemOptions(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     corners: CornerOptions = Field(default_factory=CornerOptions)
-    max_gap_m: float = Field(0.5, gt=0, description="Join scan neighbours closer than this, m [G].")
 
 
 def accumulate(
@@ -82,7 +81,7 @@ def build_clem(
         The CLEM geometry (empty for no points).
     """
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    r = measurement_radius(np.asarray(ranges, dtype=np.float64).reshape(-1), lem)
+    r = np.asarray(ranges, dtype=np.float64).reshape(-1)
     if len(p) == 0:
         return Features(np.zeros((0, 3)), np.zeros((0, 6)))
     order = np.argsort(np.arctan2(p[:, 1], p[:, 0]), kind="stable")
@@ -98,9 +97,5 @@ def build_clem(
             for c in corners
         ]
     ).reshape(-1, 3)
-    nxt = np.roll(np.arange(len(p)), -1)
-    gap = np.hypot(*(p[nxt] - p).T)
-    join = np.flatnonzero(gap <= options.max_gap_m) if len(p) > 1 else np.zeros(0, np.intp)
-    caps = np.column_stack([p[join], r[join], p[nxt[join]], r[nxt[join]]]).reshape(-1, 6)
-    discs = np.vstack([np.column_stack([p, r]), cdiscs])
-    return Features(discs, caps)
+    discs, caps = scan_features(p, r, lem)
+    return Features(np.vstack([discs, cdiscs]), caps)

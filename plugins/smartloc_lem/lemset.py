@@ -27,6 +27,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -48,6 +49,7 @@ __all__ = [
     "measurement_radius",
     "reference_scan",
     "save_lemset",
+    "scan_features",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -78,6 +80,18 @@ class LemOptions(BaseModel):
         1e-3, gt=0, description="An edge within this of a wall is a wall, metres [G]."
     )
     reference_rays: int = Field(360, ge=8, description="Rays of the ICP reference scan [G].")
+    tlem_source: Literal["walls", "visible"] = Field(
+        "walls",
+        description=(
+            "TLEM from the subdivision's own walls and obstacles, or from what a range sensor "
+            "sees from poses inside it (walls beyond doors too) [G]."
+        ),
+    )
+    visible_poses: int = Field(40, ge=1, description="Sample poses for 'visible' [G].")
+    visible_rays: int = Field(180, ge=8, description="Rays per sample pose for 'visible' [G].")
+    max_gap_m: float = Field(
+        0.5, gt=0, description="Join scan neighbours closer than this, metres [G]."
+    )
     orientation: OrientationOptions = Field(default_factory=OrientationOptions)
 
 
@@ -264,6 +278,44 @@ def _cell_features(
     return Features(discs, caps)
 
 
+def scan_features(
+    points: npt.ArrayLike, ranges: npt.ArrayLike, options: LemOptions
+) -> tuple[FloatArray, FloatArray]:
+    """Circles and joins of one scan's points (in scan order).
+
+    Each point is the circle of a single measurement at its range; consecutive points closer
+    than ``max_gap_m`` are joined by a capsule (the line features) [G].
+
+    Returns:
+        ``(discs (P, 3), capsules (J, 6))``.
+    """
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    r = measurement_radius(np.asarray(ranges, dtype=np.float64).reshape(-1), options)
+    if len(p) < 2:
+        return np.column_stack([p, r]).reshape(-1, 3), np.zeros((0, 6))
+    nxt = np.roll(np.arange(len(p)), -1)
+    gap = np.hypot(*(p[nxt] - p).T)
+    join = np.flatnonzero(gap <= options.max_gap_m)
+    caps = np.column_stack([p[join], r[join], p[nxt[join]], r[nxt[join]]]).reshape(-1, 6)
+    return np.column_stack([p, r]), caps
+
+
+def _visible_features(
+    poly: FloatArray, segments: FloatArray, options: LemOptions, rng: np.random.Generator
+) -> Features:
+    poses = _sample_in(poly, options.visible_poses, rng)
+    discs: list[FloatArray] = []
+    caps: list[FloatArray] = []
+    for x, y in poses:
+        pts = reference_scan(
+            segments, (float(x), float(y)), options.visible_rays, options.sensor_range_m
+        )
+        d, c = scan_features(pts, np.hypot(pts[:, 0] - x, pts[:, 1] - y), options)
+        discs.append(d)
+        caps.append(c)
+    return Features(np.vstack(discs), np.vstack(caps))
+
+
 def _wall_points(features: Features, step: float) -> FloatArray:
     out: list[FloatArray] = []
     for x0, y0, _r0, x1, y1, _r1 in features.capsules:
@@ -325,7 +377,10 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
     centroids, centres = [], []
     for cid, poly_in in geometry.cells:
         poly = np.asarray(poly_in, dtype=np.float64)
-        f = _cell_features(poly, geometry, options, rng)
+        if options.tlem_source == "visible":
+            f = _visible_features(poly, all_segments, options, rng)
+        else:
+            f = _cell_features(poly, geometry, options, rng)
         centroid = poly.mean(axis=0) if len(poly) else np.zeros(2)
         area_c = _area_centroid(poly)
         raster, centre = centred_raster(f, t, (float(area_c[0]), float(area_c[1])))

@@ -18,6 +18,7 @@ BENCHMARKS: dict[str, str] = {
     "demo": "smartloc.bench.demo:command",
     "verify": "smartloc.bench.verify:command",
     "pnml": "smartloc.bench.pnml:command",
+    "lem": "smartloc.bench.lem:command",
     "mcl": "smartloc.bench.mcl:command",
     "mapping": "smartloc.bench.mapping:command",
 }

@@ -1,0 +1,375 @@
+"""``smartloc bench lem``: LEM global localization against the ICP baseline (seed 000, Fig. 10).
+
+Random trials on a bundled world: a start pose uniform over the free space (at least the robot
+radius plus 0.1 m from any wall), a uniform heading, the robot driving an arc (``v``, ``±ω``)
+for the window while the 16-sonar ring reads at 24 Hz with noisy odometry. The truth is the
+subdivision holding the final pose. Each trial is matched by LEM (the most probable
+subdivision of one step, uniform prior) and by point-to-point ICP against every subdivision's
+reference scan, on the *same* readings, for a sweep of measurement counts (how many ring
+readings of the window are used, evenly spread). Success = the truth is the top subdivision.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import click
+import numpy as np
+import numpy.typing as npt
+from pydantic import BaseModel, ConfigDict, Field
+from rich.table import Table
+
+from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
+
+__all__ = [
+    "BAR_STEP_MS",
+    "BAR_TOP1",
+    "Trial",
+    "TrialOptions",
+    "command",
+    "lemset_for_world",
+    "make_trials",
+    "plot_sweeps",
+    "run_lem_bench",
+    "trial_points",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+class TrialOptions(BaseModel):
+    """How random trials are drawn [G]."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    window_s: float = Field(2.0, gt=0, le=10, description="Accumulation window, seconds.")
+    speed_mps: float = Field(0.2, ge=0, description="Forward speed during the window, m/s.")
+    turn_rate_rad_s: float = Field(0.5, ge=0, description="Turn rate (random sign), rad/s.")
+    margin_m: float = Field(0.1, ge=0, description="Extra clearance beyond the robot radius, m.")
+
+
+@dataclass(frozen=True, eq=False)
+class Trial:
+    """One random trial.
+
+    Attributes:
+        pose: True final pose ``(x, y, theta)`` in the map.
+        truth: Index of the subdivision holding it.
+        readings: ``(ranges (16,), odometry pose (3,))`` per ring reading, oldest first.
+    """
+
+    pose: FloatArray
+    truth: int
+    readings: tuple[tuple[FloatArray, FloatArray], ...]
+
+
+def lemset_for_world(world: Any, seed: int = 0, options: Any = None) -> Any:
+    """Build the LEM set of a simulated world (its walls, obstacles and subdivisions)."""
+    from smartloc_lem.lemset import LemOptions, MapGeometry, build_lemset
+
+    geometry = MapGeometry(
+        name=world.name,
+        segments=world.shapes.segments,
+        cells=tuple((c.id, c.polygon) for c in world.cells),
+        solids=world.solid_polygons,
+        discs=world.shapes.discs,
+    )
+    return build_lemset(geometry, options or LemOptions(), np.random.default_rng(seed))
+
+
+def make_trials(
+    world: Any, count: int, rng: np.random.Generator, options: TrialOptions
+) -> list[Trial]:
+    """Draw ``count`` random trials (see the module text)."""
+    from smartloc.se2 import Pose2D
+    from smartloc.sim.geometry import point_in_polygon
+    from smartloc.sim.robot import Odometry, OdometryNoise, arc_motion
+    from smartloc.sim.sensors import SonarOptions, simulate_sonar
+
+    sonar = SonarOptions()
+    dt = 1.0 / sonar.rate_hz
+    steps = max(1, round(options.window_s * sonar.rate_hz))
+    radius = world.model.robot.radius_m + options.margin_m
+    xmin, ymin, xmax, ymax = world.bounds
+    polys = [c.polygon for c in world.cells]
+    none = np.zeros((0, 3))
+    out: list[Trial] = []
+    while len(out) < count:
+        x, y = xmin + (xmax - xmin) * rng.random(), ymin + (ymax - ymin) * rng.random()
+        if world.clearance_at(x, y) < radius:
+            continue
+        if not any(point_in_polygon([[x, y]], p)[0] for p in polys):
+            continue
+        omega = options.turn_rate_rad_s * (1.0 if rng.random() < 0.5 else -1.0)
+        pose = Pose2D(x, y, float(rng.uniform(-math.pi, math.pi)))
+        odom = Odometry(OdometryNoise(), np.random.default_rng(rng.integers(2**63)))
+        readings = []
+        ok = True
+        for _ in range(steps):
+            ranges = simulate_sonar(sonar, pose, world.shapes, none, rng)
+            readings.append((ranges, odom.pose.as_array()))
+            nxt = arc_motion(pose, options.speed_mps, omega, dt)
+            if world.clearance_at(nxt.x, nxt.y) < radius:
+                ok = False
+                break
+            odom.update(pose, nxt)
+            pose = nxt
+        if not ok:
+            continue
+        # the last reading is taken at the final pose
+        readings[-1] = (simulate_sonar(sonar, pose, world.shapes, none, rng), odom.pose.as_array())
+        inside = [j for j, p in enumerate(polys) if point_in_polygon([[pose.x, pose.y]], p)[0]]
+        if len(inside) != 1:
+            continue
+        out.append(Trial(pose.as_array(), inside[0], tuple(readings)))
+    return out
+
+
+def trial_points(trial: Trial, readings: int) -> tuple[FloatArray, FloatArray]:
+    """Points of ``readings`` ring readings of the trial (evenly spread, the last one always)."""
+    from smartloc.sim.sensors import SonarOptions
+    from smartloc_lem.clem import accumulate
+
+    sonar = SonarOptions()
+    n = len(trial.readings)
+    k = max(1, min(readings, n))
+    pick = np.unique(np.round(np.linspace(n - 1, 0, k)).astype(int))[::-1]
+    chosen = [trial.readings[i] for i in sorted(pick)]
+    angles = 2 * np.pi * np.arange(sonar.count) / sonar.count
+    return accumulate(chosen, angles, sonar.max_range_m)
+
+
+#: The issue's bars.
+BAR_TOP1 = 0.90
+BAR_STEP_MS = 50.0
+#: Ring readings used in the sweep (x16 sonar measurements): sparse to dense.
+DEFAULT_READINGS = (1, 2, 4, 8, 16, 48)
+
+
+def _sweep(world_name: str, trials: int, readings: tuple[int, ...], seed: int) -> dict[str, Any]:
+    from scipy.spatial import cKDTree
+
+    from smartloc.sim.world import load_world
+    from smartloc_lem.icp import icp_localize
+    from smartloc_lem.match import match
+
+    world = load_world(world_name)
+    lemset = lemset_for_world(world, seed)
+    trees = [cKDTree(s if len(s) else np.zeros((1, 2))) for s in lemset.reference_scans]
+    rng = np.random.default_rng(seed)
+    drawn = make_trials(world, trials, rng, TrialOptions())
+    rows = []
+    for k in readings:
+        lem_ok = icp_ok = 0
+        lem_s = icp_s = 0.0
+        npts = 0
+        for tr in drawn:
+            pts, rr = trial_points(tr, k)
+            npts += len(pts)
+            t0 = time.thread_time()
+            m = match(lemset, pts, rr)
+            t1 = time.thread_time()
+            icp = icp_localize(lemset, pts, trees=trees)
+            t2 = time.thread_time()
+            lem_ok += int(m.best == tr.truth)
+            icp_ok += int(icp.best == tr.truth)
+            lem_s += t1 - t0
+            icp_s += t2 - t1
+        rows.append(
+            {
+                "ring_readings": k,
+                "measurements": 16 * k,
+                "mean_points": round(npts / len(drawn), 1),
+                "lem_success": round(lem_ok / len(drawn), 4),
+                "icp_success": round(icp_ok / len(drawn), 4),
+                "lem_cpu_ms_per_trial": round(1e3 * lem_s / len(drawn), 2),
+                "icp_cpu_ms_per_trial": round(1e3 * icp_s / len(drawn), 2),
+            }
+        )
+    return {
+        "world": world.name,
+        "subdivisions": len(lemset),
+        "trials": len(drawn),
+        "sweep": rows,
+    }
+
+
+def _bar_run(trials: int, seed: int) -> dict[str, Any]:
+    from smartloc.sim.world import load_world
+    from smartloc_lem.match import match
+
+    world = load_world("office_floor")
+    lemset = lemset_for_world(world, seed)
+    drawn = make_trials(world, trials, np.random.default_rng(seed + 1), TrialOptions())
+    top1 = top3 = 0
+    cpu: list[float] = []
+    last = None
+    for tr in drawn:
+        pts, rr = trial_points(tr, 48)
+        t0 = time.thread_time()
+        m = match(lemset, pts, rr)
+        cpu.append(time.thread_time() - t0)
+        top1 += int(m.best == tr.truth)
+        top3 += int(tr.truth in np.argsort(-m.single)[:3])
+        last = (pts, rr)
+    assert last is not None
+    rate = top1 / len(drawn)
+    step_ms = float(np.median(cpu) * 1e3)
+    return {
+        "world": world.name,
+        "subdivisions": len(lemset),
+        "trials": len(drawn),
+        "window_s": TrialOptions().window_s,
+        "top1": round(rate, 4),
+        "top3": round(top3 / len(drawn), 4),
+        "step_cpu_ms_median": round(step_ms, 2),
+        "step_cpu_ms_p95": round(float(np.percentile(cpu, 95) * 1e3), 2),
+        "bar_top1": {"measured": round(rate, 4), "bar": BAR_TOP1, "ok": rate >= BAR_TOP1},
+        "bar_step_ms": {
+            "measured": round(step_ms, 2),
+            "bar": BAR_STEP_MS,
+            "ok": step_ms <= BAR_STEP_MS,
+        },
+    }
+
+
+def plot_sweeps(sweeps: list[dict[str, Any]], path: str) -> None:
+    """Success rate against measurement count, LEM and ICP per world (like the paper's Fig. 10)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for sw, colour in zip(sweeps, ("tab:blue", "tab:orange", "tab:green"), strict=False):
+        x = [r["measurements"] for r in sw["sweep"]]
+        ax.plot(x, [r["lem_success"] for r in sw["sweep"]], "-o", color=colour,
+                label=f"LEM, {sw['world']}")  # fmt: skip
+        ax.plot(x, [r["icp_success"] for r in sw["sweep"]], "--s", color=colour,
+                label=f"ICP, {sw['world']}")  # fmt: skip
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("sonar measurements in the window")
+    ax.set_ylabel("success rate (truth is the top subdivision)")
+    ax.set_ylim(0, 1.02)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def run_lem_bench(
+    worlds: tuple[str, ...],
+    trials: int,
+    bar_trials: int,
+    readings: tuple[int, ...],
+    seed: int,
+) -> dict[str, Any]:
+    """The bar run (office_floor, full ring over the window) and the LEM/ICP sweeps.
+
+    Args:
+        worlds: Bundled worlds (or world files) for the sweep.
+        trials: Random trials per world in the sweep (the same trials for LEM and ICP).
+        bar_trials: Trials of the 90 % bar run.
+        readings: Ring readings per window in the sweep.
+        seed: Seeds the LEM sets and the trials.
+
+    Returns:
+        The JSON-ready result.
+    """
+    from smartloc.bench._timing import result_envelope
+
+    bar = _bar_run(bar_trials, seed)
+    sweeps = [_sweep(w, trials, readings, seed) for w in worlds]
+    return result_envelope(
+        "lem",
+        {"bar": bar, "sweeps": sweeps},
+        params={
+            "worlds": list(worlds),
+            "trials": trials,
+            "bar_trials": bar_trials,
+            "readings": list(readings),
+            "seed": seed,
+        },
+        notes=[
+            "success = the true subdivision is the most probable one of a single LEM step "
+            "(uniform prior) / the best ICP score",
+            "times are thread CPU time, measured on a shared machine",
+            "trial: uniform pose, arc v=0.2 m/s, |w|=0.5 rad/s for 2 s, 16 sonars at 24 Hz",
+        ],
+    )
+
+
+@click.command()
+@click.option("--world", "worlds", multiple=True, default=("office_floor", "corridor"),
+              show_default=True, help="World(s) of the LEM/ICP sweep.")  # fmt: skip
+@click.option("--trials", type=click.IntRange(min=1), default=40, show_default=True,
+              help="Random trials per world in the sweep.")  # fmt: skip
+@click.option("--bar-trials", type=click.IntRange(min=1), default=200, show_default=True,
+              help="Trials of the office_floor 90 % bar run.")  # fmt: skip
+@click.option("--readings", default=",".join(map(str, DEFAULT_READINGS)), show_default=True,
+              help="Comma-separated ring readings per window (16 measurements each).")  # fmt: skip
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
+              help="Write the success-rate plot (PNG) here.")  # fmt: skip
+@click.option("--seed", type=int, default=0, show_default=True)
+@format_option
+@click.pass_context
+def command(
+    ctx: click.Context,
+    worlds: tuple[str, ...],
+    trials: int,
+    bar_trials: int,
+    readings: str,
+    plot_path: str | None,
+    seed: int,
+    fmt: str,
+) -> None:
+    """LEM global localization against ICP (exit 1 when a bar fails).
+
+    \b
+    Examples:
+      smartloc bench lem --plot lem_vs_icp.png
+      smartloc bench lem --trials 20 --bar-trials 50 --format json > lem.json
+    """
+    try:
+        counts = tuple(int(x) for x in readings.split(",") if x.strip())
+    except ValueError as exc:
+        raise click.BadParameter(f"--readings must be integers, got {readings!r}") from exc
+    if not counts or min(counts) < 1:
+        raise click.BadParameter("--readings needs positive integers, e.g. 1,4,16,48")
+    result = run_lem_bench(worlds, trials, bar_trials, counts, seed)
+    r = result["results"]
+    if plot_path:
+        plot_sweeps(r["sweeps"], plot_path)
+    if fmt == "json":
+        emit_json(result)
+    else:
+        console = out_console()
+        b = r["bar"]
+        console.print(
+            f"office_floor, {b['trials']} trials, full ring over {b['window_s']} s: "
+            f"top-1 {b['top1']:.1%} (top-3 {b['top3']:.1%}), one step "
+            f"{b['step_cpu_ms_median']:.1f} ms CPU (p95 {b['step_cpu_ms_p95']:.1f})"
+        )
+        for name in ("bar_top1", "bar_step_ms"):
+            bar = b[name]
+            mark = "[green]ok[/]" if bar["ok"] else "[red]FAIL[/]"
+            console.print(f"{name}: {bar['measured']} vs {bar['bar']} {mark}", markup=True)
+        table = Table("world", "measurements", "points", "LEM", "ICP", "LEM ms", "ICP ms")
+        for sw in r["sweeps"]:
+            for row in sw["sweep"]:
+                table.add_row(
+                    sw["world"],
+                    str(row["measurements"]),
+                    f"{row['mean_points']:.0f}",
+                    f"{row['lem_success']:.0%}",
+                    f"{row['icp_success']:.0%}",
+                    f"{row['lem_cpu_ms_per_trial']:.1f}",
+                    f"{row['icp_cpu_ms_per_trial']:.1f}",
+                )
+        console.print(table)
+    if not (r["bar"]["bar_top1"]["ok"] and r["bar"]["bar_step_ms"]["ok"]):
+        ctx.exit(EXIT_CHECK_FAILED)

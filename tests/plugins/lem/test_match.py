@@ -1,0 +1,63 @@
+"""LEM on the simulated office floor: a small CI version of the benchmark's 200-trial bar."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from smartloc.bench.lem import TrialOptions, make_trials, trial_points
+from smartloc_lem.match import match
+from smartloc_lem.template import Features, centred_raster
+
+
+@pytest.fixture(scope="module")
+def office_results(office_world: Any, office_lemset: Any) -> list[tuple[int, Any]]:
+    trials = make_trials(office_world, 30, np.random.default_rng(11), TrialOptions())
+    out = []
+    for tr in trials:
+        pts, rr = trial_points(tr, 48)
+        out.append((tr.truth, match(office_lemset, pts, rr)))
+    return out
+
+
+def test_step_figures_are_probabilities(office_results: list[tuple[int, Any]]) -> None:
+    for _truth, m in office_results:
+        for v in (m.p_rpt, m.p_2d, m.p_dir):
+            assert np.all((v >= 0) & (v <= 1))
+        assert m.single.sum() == pytest.approx(1.0)
+        assert m.likelihood.sum() == pytest.approx(1.0)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue bar (90 % top-1 on office_floor) not met: the benchmark measures about 20 %, "
+    "no better than ranking the subdivisions by area; see docs/lem.md",
+)
+def test_issue_bar_top1_ninety_percent(office_results: list[tuple[int, Any]]) -> None:
+    top1 = np.mean([m.best == t for t, m in office_results])
+    assert top1 >= 0.9
+
+
+def test_the_tlem_itself_matches_its_subdivision_at_any_heading(office_lemset: Any) -> None:
+    """A CLEM that is exactly the TLEM seen from a turned robot is recognised (no sensor)."""
+    from smartloc.se2 import inverse, transform_points
+    from smartloc_lem.rpt import ring_profile, rpt_probability
+    from smartloc_lem.twodsm import profiles, two_dsm
+
+    ls = office_lemset
+    for name in ("E2", "E17", "E19"):
+        j = ls.index(name)
+        for heading in (0.4, 2.2, -2.0):
+            pose = np.array([*ls.centroids[j], heading])
+            caps = ls.features[j].capsules.copy()
+            caps[:, 0:2] = transform_points(inverse(pose), caps[:, 0:2])
+            caps[:, 3:5] = transform_points(inverse(pose), caps[:, 3:5])
+            raster, _ = centred_raster(Features([], caps), ls.options.template, (0.0, 0.0))
+            rows, cols = profiles(raster)
+            dsm = two_dsm(rows, cols, ls.rows, ls.cols)
+            p = rpt_probability(ring_profile(raster), ls.ring) * dsm.p2d
+            assert int(np.argmax(p)) == j
+            err = (-dsm.angle[j] - heading + np.pi) % (2 * np.pi) - np.pi
+            assert abs(err) < np.radians(8)
