@@ -138,7 +138,11 @@ def _doc_examples() -> list[tuple[list[str], list[str]]]:
     out: list[tuple[list[str], list[str]]] = []
     for block in re.findall(r"```console\n(.*?)```", text, re.S):
         for chunk in re.split(r"^\$ ", block, flags=re.M)[1:]:
-            command, *expected = chunk.strip().splitlines()
+            lines = chunk.strip().splitlines()
+            command = lines.pop(0)
+            while command.endswith("\\") and lines:  # a command continued on the next line
+                command = command[:-1] + " " + lines.pop(0).strip()
+            expected = lines
             argv = shlex.split(command)
             if argv[:3] == ["smartloc", "net", "convert"]:
                 out.append((argv[3:], [line.strip() for line in expected]))
