@@ -13,7 +13,8 @@ from rich.text import Text
 
 from smartloc.cli._common import emit_json, err_console, format_option, out_console
 from smartloc.net.analyze import AnalysisReport, AnalyzeOptions, analyze_net
-from smartloc.net.compiled import compile_net
+from smartloc.net.compiled import CompiledNet, compile_net
+from smartloc.net.invariants import incidence_matrix
 from smartloc.net.io import load_net
 from smartloc.net.reachability import ProgressInfo
 from smartloc.resources import find_bundled_net
@@ -104,6 +105,17 @@ def _print_report(report: AnalysisReport, show_liveness: bool) -> None:
         err_console().print(f"note: {note}", markup=False, highlight=False)
 
 
+def _print_incidence(cnet: CompiledNet) -> None:
+    matrix = incidence_matrix(cnet)
+    table = Table(title="incidence matrix C = post - pre", box=None, pad_edge=False)
+    table.add_column("place")
+    for t in cnet.transitions:
+        table.add_column(t, justify="right")
+    for p, row in zip(cnet.places, matrix, strict=True):
+        table.add_row(p, *(str(int(v)) if v else "." for v in row))
+    out_console().print(table)
+
+
 @contextlib.contextmanager
 def _progress_display(enabled: bool) -> Iterator[Callable[[ProgressInfo], None] | None]:
     if not enabled:
@@ -162,6 +174,12 @@ def _progress_display(enabled: bool) -> Iterator[Callable[[ProgressInfo], None] 
     help="Deadlocks shown with a shortest firing sequence.",
 )
 @click.option("--liveness", "show_liveness", is_flag=True, help="List L0/L1/L4 per transition.")
+@click.option(
+    "--incidence",
+    "show_incidence",
+    is_flag=True,
+    help="Also show the incidence matrix C = post - pre (places x transitions).",
+)
 @click.option("--quiet", "-q", is_flag=True, help="No progress display.")
 @format_option
 def analyze(
@@ -174,6 +192,7 @@ def analyze(
     max_coverability_nodes: int,
     max_paths: int,
     show_liveness: bool,
+    show_incidence: bool,
     quiet: bool,
     fmt: str,
 ) -> None:
@@ -207,6 +226,14 @@ def analyze(
     if fmt == "json":
         data = report.to_dict()
         data["file"] = str(path)
+        if show_incidence:
+            data["incidence"] = {
+                "places": list(cnet.places),
+                "transitions": list(cnet.transitions),
+                "matrix": incidence_matrix(cnet).tolist(),
+            }
         emit_json(data)
         return
     _print_report(report, show_liveness)
+    if show_incidence:
+        _print_incidence(cnet)

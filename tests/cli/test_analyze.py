@@ -162,3 +162,14 @@ def test_coverability_budget_then_state_budget(tmp_path: Path) -> None:
     assert data["complete"] is False and data["stop_reason"] == "max_states"
     assert data["states"] == 100 and data["max_tokens_place"] >= 99
     assert any("Karp-Miller stopped (max_nodes)" in n for n in data["notes"])
+
+
+def test_incidence_matrix(tmp_path: Path) -> None:
+    net = _write(tmp_path, MUTEX)
+    result = CliRunner().invoke(main, ["analyze", net, "--incidence", "--format", "json"])
+    inc = json.loads(result.stdout)["incidence"]
+    assert inc["transitions"] == ["enter_a", "leave_a", "enter_b", "leave_b"]
+    lock = inc["places"].index("lock")
+    assert inc["matrix"][lock] == [-1, 1, -1, 1]
+    text = CliRunner().invoke(main, ["analyze", net, "--incidence", "-q"]).stdout
+    assert "incidence matrix C = post - pre" in text
