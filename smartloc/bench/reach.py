@@ -239,9 +239,11 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
 def _print_table(result: dict[str, Any]) -> None:
     from rich.table import Table
 
-    table = Table(title="reachability graph, one core (whole explore() call)")
+    table = Table(title="reachability graph, one core (whole explore() call)", box=None)
     for col in ("model", "states", "edges", "exact", "s", "cpu s", "states/s", "B/state", "MB"):
-        table.add_column(col, justify="left" if col == "model" else "right")
+        table.add_column(
+            col, justify="left" if col == "model" else "right", no_wrap=True, overflow="fold"
+        )
     for name, m in result["results"]["models"].items():
         table.add_row(
             name,
