@@ -207,8 +207,15 @@ class MonteCarloLocalizer:
             pose = self._estimate_pose()
             zh = self.raycaster.ranges(compose(pose, offset)[None, :], angles, max_range)[0]
             self._best_zhat = (z, angles, np.asarray(zh, dtype=np.float64), max_range)
-        self._figures["reliability"] = agreement_ratio(
-            z, self._best_zhat[2], max_range, o.reliability_tolerance
+        # Reliability over the beams that returned: a no-return beam says nothing about the
+        # pose (and reads as a disagreement wherever the map is closed by unknown cells) [G].
+        returned = np.isfinite(z) & (z > 0) & (z < max_range)
+        self._figures["reliability"] = (
+            agreement_ratio(
+                z[returned], self._best_zhat[2][returned], max_range, o.reliability_tolerance
+            )
+            if returned.any()
+            else 0.0
         )
         # The belief after the measurement is the weighted set; resampling and injection only
         # prepare the next cycle, so the estimate and v(s) are taken before them.

@@ -20,6 +20,7 @@ BENCHMARKS: dict[str, str] = {
     "pnml": "smartloc.bench.pnml:command",
     "lem": "smartloc.bench.lem:command",
     "mcl": "smartloc.bench.mcl:command",
+    "accuracy": "smartloc.bench.accuracy:command",
     "mapping": "smartloc.bench.mapping:command",
 }
 

@@ -1,0 +1,286 @@
+"""``smartloc bench accuracy``: the localization bars on the real logs, sensor models side by side.
+
+Every case is a :func:`smartloc.runs.replay.replay` of a shared log through the whole
+smart-localization cycle (MCL, dead reckoning, monitors, net, behaviours), with the robot
+config of the log (``configs/replay_intel.yaml``, ``configs/replay_wean.yaml``) and only the
+primary localizer's sensor model changed between the models:
+
+- ``plain``: a plain likelihood-field filter (1,000 tracking / 20,000 global particles, 60
+  beams, sigma_hit 0.1 m, the default motion noise, no tempering, no refinement), the scale
+  the issue quotes;
+- ``likelihood_field``: the shipped config;
+- ``risf`` / ``risf_asf``: the paper's RISF and RISF x ASF weights on the same config.
+
+Cases: *Intel tracking* (the whole log, start at the first GMapping pose); *Intel global* (an
+unknown start at ``starts`` scans spread evenly over the log, 60 scans each); *Wean global*
+(``robotdata1``, no ground truth: after the first absolute pose, the share of scans whose
+reliability at the estimate is at least 80 %, and of published poses outside free space).
+Bars (the issue's) are judged for the shipped model; exit 1 when one fails.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from smartloc.bench._timing import result_envelope
+from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
+from smartloc.errors import UserError
+
+__all__ = ["MODELS", "command", "run_accuracy_bench"]
+
+_ROOT = Path(__file__).resolve().parents[2]
+_DATA = _ROOT.parent / "shared" / "data" / "laser"
+
+#: Primary-localizer options of each compared model (merged into the log's config).
+MODELS: dict[str, dict[str, Any]] = {
+    "plain": {
+        "sensor_model": "likelihood_field",
+        "tracking_samples": 1000,
+        "global_samples": 20000,
+        "beams": 60,
+        "likelihood_field": {"sigma_hit": 0.1},
+        "motion": {"alpha1": 0.05, "alpha2": 0.05, "alpha3": 0.05, "alpha4": 0.05},
+        "global_tempering": 1.0,
+        "refine_steps": None,
+    },
+    "likelihood_field": {},
+    "risf": {"sensor_model": "risf"},
+    "risf_asf": {"sensor_model": "risf_asf"},
+}
+
+#: The shipped model, whose figures the bars judge.
+SHIPPED = "likelihood_field"
+GLOBAL_WITHIN_SCANS = 60
+
+
+def _need(path: Path) -> Path:
+    if not path.is_file():
+        raise UserError(f"{path} is missing; bench accuracy needs the shared logs (see README)")
+    return path
+
+
+def _intel(**kw: Any) -> Any:
+    from smartloc.runs.replay import ReplayOptions
+
+    return ReplayOptions(
+        log=_need(_DATA / "intel-910-raw.clf.gz"),
+        reference=_need(_DATA / "intel-910-gmapping.tum.gz"),
+        config=_ROOT / "configs" / "replay_intel.yaml",
+        **kw,
+    )
+
+
+def _tracking(model: dict[str, Any], seed: int) -> dict[str, Any]:
+    from smartloc.runs.replay import replay
+
+    s = replay(_intel(primary_options=model, seed=seed)).summary
+    pos = s["position_error_m"]
+    return {
+        "position_error_m": pos,
+        "heading_error_deg": s["heading_error_deg"],
+        "wrong_absolute_poses": s["wrong_absolute_poses"],
+        "pose_source_share": s["pose_source_share"],
+        "ms_per_cycle": s["ms_per_cycle"],
+        "passed": pos is not None
+        and pos["median"] <= 0.04
+        and pos["p95"] <= 0.10
+        and pos["max"] <= 0.30
+        and s["wrong_absolute_poses"] == 0,
+    }
+
+
+def _global(model: dict[str, Any], starts: int, seed: int) -> dict[str, Any]:
+    from smartloc.runs.replay import replay
+
+    n_scans = 910
+    first = [round(i * (n_scans - GLOBAL_WITHIN_SCANS) / starts) for i in range(starts)]
+    runs = []
+    for start in first:
+        s = replay(
+            _intel(
+                primary_options=model,
+                seed=seed,
+                global_localization=True,
+                start_scan=start,
+                max_scans=GLOBAL_WITHIN_SCANS,
+            )
+        ).summary
+        conv = s["converged_after_scans"]
+        err = s["error_at_convergence_m"]
+        runs.append(
+            {
+                "start_scan": start,
+                "converged_after_scans": conv,
+                "error_at_convergence_m": err,
+                "wrong_absolute_poses": s["wrong_absolute_poses"],
+                "localized": conv is not None and err is not None and err < 0.3,
+            }
+        )
+    localized = sum(r["localized"] for r in runs)
+    wrong = sum(int(r["wrong_absolute_poses"] or 0) for r in runs)
+    need = math.ceil(0.8 * starts)
+    return {
+        "starts": starts,
+        "localized_within_60_scans": localized,
+        "wrong_absolute_poses_total": wrong,
+        "scans_to_convergence": [r["converged_after_scans"] for r in runs],
+        "runs": runs,
+        "passed": localized >= need and wrong == 0,
+    }
+
+
+def _wean(model: dict[str, Any], seed: int) -> dict[str, Any]:
+    from smartloc.maps.formats import load_map
+    from smartloc.runs.replay import ReplayOptions, replay
+
+    folder = _DATA / "cmu-wean"
+    map_path = _need(folder / "wean.dat.gz")
+    result = replay(
+        ReplayOptions(
+            log=_need(folder / "robotdata1.log.gz"),
+            map=map_path,
+            config=_ROOT / "configs" / "replay_wean.yaml",
+            global_localization=True,
+            primary_options=model,
+            seed=seed,
+        )
+    )
+    grid = load_map(map_path)
+    conv = result.summary["converged_after_scans"]
+    later = [] if conv is None else list(result.cycles[conv - 1 :])
+    rel = np.array([float(c["figures"].get("reliability", 0.0)) for c in later])
+    off_free = 0
+    for c in later:
+        if c["pose"] is None:
+            continue
+        rc = grid.world_to_cell(np.asarray(c["pose"][:2]))
+        inside = bool(grid.contains_cell(rc))
+        if not inside or not bool(grid.free[int(rc[0]), int(rc[1])]):
+            off_free += 1
+    share = float(np.mean(rel >= 0.8)) if rel.size else None
+    return {
+        "scans": result.summary["cycles"],
+        "converged_after_scans": conv,
+        "reliability_at_least_80_share": share,
+        "poses_outside_free_space": off_free,
+        "pose_source_share": result.summary["pose_source_share"],
+        "passed": share is not None and share >= 0.9 and off_free == 0,
+    }
+
+
+def run_accuracy_bench(
+    models: list[str],
+    global_models: list[str],
+    *,
+    starts: int,
+    wean: bool,
+    seed: int,
+) -> dict[str, Any]:
+    """Run the cases for the given models (see the module docstring).
+
+    Returns:
+        ``{"tracking": {model: ...}, "global": {model: ...}, "wean": {model: ...},
+        "bars_passed": bool | None}`` (None when the shipped model was not run).
+    """
+    out: dict[str, Any] = {"tracking": {}, "global": {}, "wean": {}}
+    for name in models:
+        out["tracking"][name] = _tracking(MODELS[name], seed)
+    for name in global_models:
+        out["global"][name] = _global(MODELS[name], starts, seed)
+        if wean:
+            out["wean"][name] = _wean(MODELS[name], seed)
+    verdicts = [
+        out[case][SHIPPED]["passed"]
+        for case in ("tracking", "global", "wean")
+        if SHIPPED in out[case]
+    ]
+    out["bars_passed"] = all(verdicts) if verdicts else None
+    return out
+
+
+@click.command("accuracy")
+@click.option(
+    "--model",
+    "models",
+    multiple=True,
+    type=click.Choice(list(MODELS)),
+    default=tuple(MODELS),
+    show_default=True,
+    help="Models for Intel tracking (repeatable).",
+)
+@click.option(
+    "--global-model",
+    "global_models",
+    multiple=True,
+    type=click.Choice(list(MODELS)),
+    default=("plain", "likelihood_field"),
+    show_default=True,
+    help="Models for the global cases (repeatable; RISF there takes hours with edt).",
+)
+@click.option("--starts", type=click.IntRange(min=1), default=20, show_default=True)
+@click.option("--wean/--no-wean", default=True, show_default=True, help="CMU Wean case.")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@format_option
+def command(
+    models: tuple[str, ...],
+    global_models: tuple[str, ...],
+    starts: int,
+    wean: bool,
+    seed: int,
+    fmt: str,
+) -> None:
+    """Localization accuracy on the real logs, sensor models side by side (slow: minutes).
+
+    Exits 1 when a bar fails for the shipped model (Intel tracking median <= 0.04 m, p95 <=
+    0.10 m, max <= 0.30 m, no wrong absolute pose; Intel global: 16 of 20 starts absolute
+    within 60 scans below 0.3 m, no wrong absolute pose; Wean: reliability >= 80 % on 90 % of
+    the scans after convergence, never outside free space).
+
+    \b
+    Example:
+      smartloc bench accuracy --format json > accuracy.json
+      smartloc bench accuracy --model likelihood_field --global-model likelihood_field --no-wean
+    """
+    results = run_accuracy_bench(
+        list(models), list(global_models), starts=starts, wean=wean, seed=seed
+    )
+    envelope = result_envelope(
+        "accuracy",
+        results,
+        params={
+            "models": list(models),
+            "global_models": list(global_models),
+            "starts": starts,
+            "wean": wean,
+            "seed": seed,
+        },
+        notes=["bars are judged for the shipped model (likelihood_field)"],
+    )
+    if fmt == "json":
+        emit_json(envelope)
+    else:
+        console = out_console()
+        for name, r in results["tracking"].items():
+            p = r["position_error_m"]
+            console.print(
+                f"Intel tracking {name:>16}: median {p['median']:.3f} m, p95 {p['p95']:.3f} m, "
+                f"max {p['max']:.3f} m, wrong {r['wrong_absolute_poses']}"
+            )
+        for name, r in results["global"].items():
+            console.print(
+                f"Intel global   {name:>16}: {r['localized_within_60_scans']}/{r['starts']} "
+                f"localized, wrong absolute poses {r['wrong_absolute_poses_total']}"
+            )
+        for name, r in results["wean"].items():
+            console.print(
+                f"Wean global    {name:>16}: converged after {r['converged_after_scans']}, "
+                f"reliability >= 80 % on {r['reliability_at_least_80_share']} of later scans, "
+                f"{r['poses_outside_free_space']} poses outside free space"
+            )
+    if results["bars_passed"] is False:
+        raise SystemExit(EXIT_CHECK_FAILED)
