@@ -30,6 +30,7 @@ COMMANDS: dict[str, str] = {
     "sim": "smartloc.cli.sim_cmd:sim",
     "demo": "smartloc.cli.demo_cmd:demo",
     "replay": "smartloc.cli.replay_cmd:replay",
+    "lem": "smartloc.cli.lem_cmds:lem",
 }
 
 
