@@ -26,6 +26,7 @@ import itertools
 import math
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 import numpy.typing as npt
 
@@ -36,6 +37,26 @@ from smartloc.sim.world import CrowdEvent, LoopRoute, SimWorld, WanderRoute
 __all__ = ["Crowd", "Person", "PersonState"]
 
 FloatArray = npt.NDArray[np.float64]
+
+
+@numba.njit(cache=True, nogil=True)
+def _conflict_kernel(
+    rows: FloatArray, hit: npt.NDArray[np.bool_]
+) -> None:  # pragma: no cover - compiled; tested through the crowd tests
+    """``hit[i, j]``: person i's proposed step comes too close to walker j (and closer)."""
+    n = rows.shape[0]
+    for i in range(n):
+        tx, ty = rows[i, 2], rows[i, 3]
+        if tx == rows[i, 0] and ty == rows[i, 1]:
+            continue
+        for j in range(n):
+            if j == i or rows[j, 5] == 0.0:
+                continue
+            keep = rows[i, 4] + rows[j, 4] + 0.05
+            ahead = np.sqrt((tx - rows[j, 0]) ** 2 + (ty - rows[j, 1]) ** 2)
+            if ahead < keep:
+                now = np.sqrt((rows[i, 0] - rows[j, 0]) ** 2 + (rows[i, 1] - rows[j, 1]) ** 2)
+                hit[i, j] = ahead < now
 
 
 class PersonState:
@@ -104,6 +125,7 @@ class Person:
     state: int = PersonState.ROUTE
     trail: list[tuple[float, float]] = field(default_factory=list)
     slot: tuple[float, float] | None = None  # (bearing from the robot rad, distance m)
+    waited: float = 0.0  # seconds spent waiting for another walker
     release_time: float = 0.0
 
 
@@ -208,21 +230,53 @@ class Crowd:
         ):
             self._field = self.planner.distance_field(robot_xy)
             self._field_time = t
+        proposals: list[tuple[float, float] | None] = []
         for p in self.people:
             target = self._propose(p, t, dt, robot_xy)
+            if target is not None:
+                ahead = math.hypot(target[0] - rx, target[1] - ry)
+                if ahead < p.radius + keep_off and ahead < math.hypot(p.x - rx, p.y - ry):
+                    # the robot is in the way: walk round it instead of through it
+                    target = self._detour(p, target, robot_xy, p.radius + keep_off, p.speed * dt)
+            proposals.append(target)
+        conflicts = self._conflicts(proposals)
+        for i, p in enumerate(self.people):
+            target = proposals[i]
             if target is None:
-                continue
-            ahead = math.hypot(target[0] - rx, target[1] - ry)
-            if ahead < p.radius + keep_off and ahead < math.hypot(p.x - rx, p.y - ry):
-                # the robot is in the way: walk round it instead of through it
-                target = self._detour(p, target, robot_xy, p.radius + keep_off, p.speed * dt)
-                if target is None:
-                    continue  # no room to pass: wait
+                continue  # nothing to do, or no room to pass the robot: wait
+            if conflicts[i] and p.state in (PersonState.ROUTE, PersonState.RETURNING):
+                passing = self._give_way(p, target, dt, conflicts[i])
+                if passing is None and p.waited < 2.0:
+                    p.waited += dt  # wait for the other to pass
+                    continue
+                if passing is not None:
+                    target = passing
+                # after two seconds of waiting, squeeze past (a crowd on a narrow route
+                # must not block for ever)
+            else:
+                p.waited = 0.0
             if p.state == PersonState.ROUTE and isinstance(p.route, LoopRoute):
                 p.s += p.direction * p.speed * dt
             elif p.state == PersonState.TO_CROWD:
                 p.trail.append((p.x, p.y))
             p.x, p.y = target
+
+    def _conflicts(self, proposals: list[tuple[float, float] | None]) -> list[list[int]]:
+        """For each person, the walkers its proposed step would run into (start-of-step)."""
+        n = len(self.people)
+        if n < 2:
+            return [[] for _ in range(n)]
+        rows = []
+        for p, q in zip(self.people, proposals, strict=True):
+            tx, ty = (p.x, p.y) if q is None else q
+            blocks = p.state not in (PersonState.TO_CROWD, PersonState.AT_CROWD)
+            rows.append((p.x, p.y, tx, ty, p.radius, 1.0 if blocks else 0.0))
+        hit = np.zeros((n, n), dtype=np.bool_)
+        _conflict_kernel(np.array(rows, dtype=np.float64), hit)
+        out: list[list[int]] = [[] for _ in range(n)]
+        for i in np.flatnonzero(hit.any(axis=1)):
+            out[int(i)] = [int(j) for j in np.flatnonzero(hit[i])]
+        return out
 
     def _propose(
         self, p: Person, t: float, dt: float, robot_xy: tuple[float, float]
@@ -233,6 +287,9 @@ class Crowd:
                 return self._loops[p.route.id].at(p.s + p.direction * step)
             return self._wander(p, dt)
         if p.state == PersonState.TO_CROWD:
+            if t >= p.release_time:  # never got there (the robot moved on): give up
+                p.state = PersonState.RETURNING
+                return None
             return self._approach(p, step, robot_xy)
         if p.state == PersonState.AT_CROWD:
             if t >= p.release_time:
@@ -259,6 +316,24 @@ class Crowd:
         p.state = PersonState.ROUTE
         return None
 
+    def _give_way(
+        self, p: Person, target: tuple[float, float], dt: float, others: list[int]
+    ) -> tuple[float, float] | None:
+        """Walk round the walkers in the way (people in a crowd are left alone)."""
+        tx, ty = target
+        for j in others:
+            q = self.people[j]
+            keep = p.radius + q.radius + 0.05
+            # keep right: when the passing side is ambiguous go round counter-clockwise, so
+            # two people meeting head on pass each other instead of mirroring
+            detour = self._detour(p, (tx, ty), (q.x, q.y), keep, p.speed * dt, prefer=1.0)
+            if detour is None:
+                return None
+            tx, ty = detour
+        if math.hypot(tx - p.x, ty - p.y) < 0.2 * p.speed * dt:
+            return None  # hemmed in: no real way round
+        return (tx, ty)
+
     def _detour(
         self,
         p: Person,
@@ -266,14 +341,21 @@ class Crowd:
         robot_xy: tuple[float, float],
         keep: float,
         step: float,
+        prefer: float = 0.0,
     ) -> tuple[float, float] | None:
-        """A step round the robot's keep-off circle towards the side ``target`` is on."""
+        """A step round the keep-off circle about ``robot_xy`` towards ``target``'s side.
+
+        ``prefer`` (+1 counter-clockwise, -1 clockwise, 0 none) breaks the tie when the target
+        lies nearly opposite, so two people meeting head on do not mirror each other.
+        """
         rx, ry = robot_xy
         tx, ty = target
         here = math.atan2(p.y - ry, p.x - rx)
         there = here if math.hypot(tx - rx, ty - ry) < 1e-9 else math.atan2(ty - ry, tx - rx)
         rho = max(math.hypot(p.x - rx, p.y - ry), keep)
         turn = (there - here + math.pi) % (2 * math.pi) - math.pi
+        if prefer and abs(turn) > 0.75 * math.pi:
+            turn = math.copysign(abs(turn), prefer)
         angle = there if abs(turn) * rho <= step else here + math.copysign(step / rho, turn)
         nx, ny = rx + rho * math.cos(angle), ry + rho * math.sin(angle)
         if self.world.clearance_at(nx, ny) < p.radius:
@@ -310,8 +392,15 @@ class Crowd:
     def _wander(self, p: Person, dt: float) -> tuple[float, float] | None:
         p.heading += float(p.rng.normal(0.0, 0.6 * math.sqrt(dt)))
         step = p.speed * dt
+        region = self._regions[p.route.id]
+        if not inside_polygon(p.x, p.y, region):
+            # pushed out of the region (walking round someone): head back to its middle
+            cx, cy = (float(v) for v in region.mean(axis=0))
+            p.heading = math.atan2(cy - p.y, cx - p.x)
+            nx, ny = p.x + step * math.cos(p.heading), p.y + step * math.sin(p.heading)
+            return None if self.world.clearance_at(nx, ny) < p.radius else (nx, ny)
         nx, ny = p.x + step * math.cos(p.heading), p.y + step * math.sin(p.heading)
-        if not inside_polygon(nx, ny, self._regions[p.route.id]) or (
+        if not inside_polygon(nx, ny, region) or (
             self.world.clearance_at(nx, ny) < p.radius + 0.05
         ):
             p.heading += math.pi + float(p.rng.uniform(-math.pi / 2, math.pi / 2))

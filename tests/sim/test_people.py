@@ -48,11 +48,26 @@ def test_people_move_at_their_speed_on_loops(hall_and_planner: tuple) -> None:
 
 
 def test_adding_people_does_not_change_the_others(hall_and_planner: tuple) -> None:
+    """Each person draws from its own generator: more people, same first four."""
     few, many = crowd(hall_and_planner, 4, seed=5), crowd(hall_and_planner, 12, seed=5)
-    for k in range(100):
-        few.step(k * 0.1, 0.1, (100.0, 100.0))
-        many.step(k * 0.1, 0.1, (100.0, 100.0))
     np.testing.assert_array_equal(few.discs(), many.discs()[:4])
+    for a, b in zip(few.people, many.people, strict=False):
+        assert (a.speed, a.s, a.heading, a.direction) == (b.speed, b.s, b.heading, b.direction)
+
+
+def test_walkers_give_way_to_each_other(hall_and_planner: tuple) -> None:
+    """People on routes go round each other: overlaps are rare and brief."""
+    people = crowd(hall_and_planner, 30, seed=2)
+    overlapping = 0
+    for k in range(400):
+        people.step(k * 0.05, 0.05, (100.0, 100.0))
+        d = people.discs()
+        gap = np.hypot(d[:, None, 0] - d[None, :, 0], d[:, None, 1] - d[None, :, 1])
+        gap -= d[:, None, 2] + d[None, :, 2]
+        np.fill_diagonal(gap, np.inf)
+        overlapping += int(np.count_nonzero(gap < -0.05) // 2)
+    # 400 steps x 435 pairs; without giving way this hall has hundreds of overlapping pair-steps
+    assert overlapping < 200
 
 
 def test_crowd_event_gathers_people_round_the_robot_then_they_leave(
