@@ -57,6 +57,7 @@ def risf(
     sigma0: float,
     sigma_per_metre: float,
     skip_max_range: bool = True,
+    skip_unmapped: bool = False,
 ) -> tuple[FloatArray, FloatArray]:
     """Range-image similarity of every pose.
 
@@ -67,6 +68,8 @@ def risf(
         sigma0: Base tolerance, metres.
         sigma_per_metre: Tolerance growth with the expected range.
         skip_max_range: Leave out beams at max range in both.
+        skip_unmapped: Leave out every beam whose expected range is at max range (the map
+            has nothing there yet), as scan registration against a partial map needs.
 
     Returns:
         ``(N,)`` RISF in [0, 1] and ``(N,)`` the number of beams compared.
@@ -76,6 +79,8 @@ def risf(
         mask = _compared(z, zhat, max_range)
     else:
         mask = np.broadcast_to((np.isfinite(z) & (z > 0))[None, :], zhat.shape)
+    if skip_unmapped:
+        mask = mask & (zhat < max_range)
     sigma = sigma0 + sigma_per_metre * zhat
     term = np.exp(-0.5 * ((zc[None, :] - zhat) / sigma) ** 2)
     count = mask.sum(axis=1).astype(np.float64)
@@ -119,13 +124,16 @@ def angle_similarity(
     scan_lines: Sequence[LineFeature],
     simulated_lines: Sequence[LineFeature],
     sigma_rad: float,
+    gate_sigmas: float = 3.0,
 ) -> float:
     """ASF between the scan's Hough lines and those of a scan simulated at a pose.
 
     Each scan line is paired with the simulated line of nearest normal direction (directions
     compared modulo π); the squared angle differences are averaged with the vote shares as
-    weights. With no line in the scan the similarity is 1 (nothing to compare); with lines in
-    the scan but none simulated it is :data:`ASF_FLOOR`.
+    weights. A difference is clipped at ``gate_sigmas`` standard deviations [G]: a line with
+    no counterpart that close costs the same wherever the pose turns, so an unmatched line
+    cannot pull the heading towards a wrong one. With no line in the scan the similarity is 1
+    (nothing to compare); with lines in the scan but none simulated it is :data:`ASF_FLOOR`.
     """
     if not scan_lines:
         return 1.0
@@ -137,5 +145,5 @@ def angle_similarity(
     total = 0.0
     for w, line in zip(weights, scan_lines, strict=True):
         d = np.abs(((_line_direction(line) - sim) + math.pi / 2) % math.pi - math.pi / 2)
-        total += w * float(d.min()) ** 2
+        total += w * min(float(d.min()), gate_sigmas * sigma_rad) ** 2
     return max(ASF_FLOOR, math.exp(-total / (2.0 * sigma_rad**2)))

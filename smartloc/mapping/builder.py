@@ -34,7 +34,7 @@ from smartloc.net.compiled import compile_net
 from smartloc.net.engine import Marking, marking_to_dict, run_cycle, start
 from smartloc.net.io import load_net
 from smartloc.resources import find_bundled_net
-from smartloc.se2 import between, compose
+from smartloc.se2 import between, compose, wrap_angle
 from smartloc.similarity import LineFeature
 
 __all__ = ["MapBuilder", "MapBuilderOptions", "ScanOutcome"]
@@ -55,6 +55,18 @@ class MapBuilderOptions(BaseModel):
     register_scans: bool = Field(True, description="Register scans (False: raw odometry map).")
     reference_radius: float = Field(
         20.0, gt=0, description="Local reference: accepted scans' cells within this, metres [G]."
+    )
+    max_correction_xy: float | None = Field(
+        0.25,
+        gt=0,
+        description="Discard a registration that moves the pose farther than this from the "
+        "odometry prediction, metres per scan; the limit grows by the same amount with each "
+        "scan discarded in a row (the drift since the last accepted scan). None: no limit [G].",
+    )
+    max_correction_theta_deg: float | None = Field(
+        12.0,
+        gt=0,
+        description="Likewise for the heading, degrees per scan; None: no limit [G].",
     )
     net: Path | None = Field(
         None, description="The mapping net; None uses the bundled nets/map_building.yaml."
@@ -138,6 +150,7 @@ class MapBuilder:
         self._marking: Marking = start(self._cnet).marking
         self._pose: FloatArray | None = None
         self._odometry: FloatArray | None = None
+        self._discarded_in_a_row = 0
 
     def _dispatch(self, event: str) -> dict[str, Any]:
         self._marking = run_cycle(self._cnet, self._marking, [event]).marking
@@ -146,6 +159,16 @@ class MapBuilder:
             if tokens:
                 actions.update(self._actions.get(place, {}))
         return actions
+
+    def _plausible(self, correction: FloatArray) -> bool:
+        """Whether a registration's correction of the prediction is within the limits."""
+        o = self.options
+        scale = 1 + self._discarded_in_a_row
+        shift = float(np.hypot(correction[0], correction[1]))
+        turn = abs(float(np.degrees(wrap_angle(correction[2]))))
+        if o.max_correction_xy is not None and shift > o.max_correction_xy * scale:
+            return False
+        return o.max_correction_theta_deg is None or turn <= o.max_correction_theta_deg * scale
 
     def add(self, scan: LaserScan) -> ScanOutcome:
         """Register (or place) one scan and integrate it when the net accepts it."""
@@ -179,8 +202,9 @@ class MapBuilder:
                 line_extractor=self.simulated_lines if use_features else None,
             )
             iterations, certainty = result.iterations, result.certainty
-            event = "Registered" if result.accepted else "RegistrationFailed"
-            pose = np.asarray(result.pose) if result.accepted else predicted
+            ok = result.accepted and self._plausible(np.asarray(result.pose) - predicted)
+            event = "Registered" if ok else "RegistrationFailed"
+            pose = np.asarray(result.pose) if ok else predicted
         else:
             event = "Registered"
         events.append(event)
@@ -191,6 +215,7 @@ class MapBuilder:
         else:
             self.grid.integrate(compose(pose, offset), scan.ranges, scan.angles, scan.max_range)
         self._pose = np.asarray(pose, dtype=np.float64)
+        self._discarded_in_a_row = 0 if accepted else self._discarded_in_a_row + 1
         outcome = ScanOutcome(
             index=len(self.outcomes),
             timestamp=scan.timestamp,

@@ -20,10 +20,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
+from scipy import ndimage
 
 from smartloc.io.records import LaserScan
 from smartloc.maps.grid import OccupancyGrid
@@ -91,6 +93,36 @@ class RegistrationOptions(BaseModel):
     max_range: float | None = Field(
         None, gt=0, description="Compare beams only up to this range, metres (None: sensor's)."
     )
+    retry_turns_deg: tuple[float, ...] = Field(
+        (-8.0, 8.0, -16.0, 16.0),
+        description="When the search from the prediction stays below the threshold, search "
+        "again from the prediction turned by each of these angles and keep the best, degrees "
+        "(raw odometry heading is poor); () is the paper's single search [G].",
+    )
+    similarity: Literal["risf", "endpoint"] = Field(
+        "risf",
+        description="Certainty of a candidate: 'risf' compares the scan with the range image "
+        "ray-cast in the reference map (the paper's method [S]); 'endpoint' scores how close "
+        "each beam endpoint lies to an occupied reference cell (likelihood field) [G].",
+    )
+    endpoint_sigma: float = Field(
+        0.05,
+        gt=0,
+        description="endpoint: tolerance of an endpoint's distance to the nearest occupied "
+        "cell, metres; its score is exp(-d²/2σ²) [G].",
+    )
+    endpoint_max_distance: float = Field(
+        0.5,
+        gt=0,
+        description="endpoint: distances are computed up to this, metres; farther endpoints "
+        "score 0 [G].",
+    )
+    endpoint_margin: float = Field(
+        1.0,
+        gt=0,
+        description="endpoint: the distance field covers the scan's endpoints at the "
+        "prediction (turned ±10°) plus this margin, metres; farther endpoints score 0 [G].",
+    )
 
 
 @dataclass(frozen=True)
@@ -130,6 +162,68 @@ class _TurnedLine:
         return int(self.line.votes)
 
 
+@dataclass(frozen=True, eq=False)
+class _DistanceField:
+    """Distances (metres, clipped) to the nearest occupied cell over a crop of the reference."""
+
+    grid: OccupancyGrid
+    distance: FloatArray
+    max_distance: float
+
+    @classmethod
+    def around(
+        cls, reference: OccupancyGrid, points: FloatArray, margin: float, max_distance: float
+    ) -> _DistanceField:
+        """The field over the bounding box of ``points`` (world, ``(K, 2)``) plus ``margin``."""
+        res = reference.resolution
+        lo = reference.world_to_grid(points.min(axis=0) - margin)
+        hi = reference.world_to_grid(points.max(axis=0) + margin)
+        c0 = int(np.clip(np.floor(min(lo[0], hi[0])), 0, reference.width))
+        c1 = int(np.clip(np.ceil(max(lo[0], hi[0])), 0, reference.width))
+        r0 = int(np.clip(np.floor(min(lo[1], hi[1])), 0, reference.height))
+        r1 = int(np.clip(np.ceil(max(lo[1], hi[1])), 0, reference.height))
+        occupied = reference.occupied[r0:r1, c0:c1]
+        if occupied.size == 0 or not occupied.any():
+            distance = np.full((max(r1 - r0, 2), max(c1 - c0, 2)), max_distance)
+        else:
+            cells = ndimage.distance_transform_edt(~occupied)
+            distance = np.minimum(np.asarray(cells, dtype=np.float64) * res, max_distance)
+            if distance.shape[0] < 2 or distance.shape[1] < 2:
+                distance = np.pad(distance, ((0, 1), (0, 1)), constant_values=max_distance)
+        ox, oy = reference.cell_to_world(np.array([r0, c0]))
+        crop = OccupancyGrid.from_masks(
+            np.zeros(distance.shape, dtype=bool), res, (ox - res / 2, oy - res / 2, 0.0)
+        )
+        return cls(crop, distance, max_distance)
+
+    def at(self, xy: FloatArray) -> FloatArray:
+        """Bilinearly interpolated distance at world points ``(..., 2)``."""
+        uv = self.grid.world_to_grid(xy) - 0.5
+        h, w = self.distance.shape
+        u = uv[..., 0]
+        v = uv[..., 1]
+        inside = (u >= 0) & (v >= 0) & (u <= w - 1) & (v <= h - 1)
+        i = np.clip(np.floor(u).astype(np.int64), 0, w - 2)
+        j = np.clip(np.floor(v).astype(np.int64), 0, h - 2)
+        fu = np.clip(u - i, 0.0, 1.0)
+        fv = np.clip(v - j, 0.0, 1.0)
+        d = self.distance
+        value = (
+            d[j, i] * (1 - fu) * (1 - fv)
+            + d[j, i + 1] * fu * (1 - fv)
+            + d[j + 1, i] * (1 - fu) * fv
+            + d[j + 1, i + 1] * fu * fv
+        )
+        return np.where(inside, value, self.max_distance)
+
+
+def _endpoints(lasers: FloatArray, z: FloatArray, angles: FloatArray) -> FloatArray:
+    heading = lasers[:, 2:3] + angles[None, :]
+    return np.stack(
+        [lasers[:, 0:1] + z * np.cos(heading), lasers[:, 1:2] + z * np.sin(heading)], axis=-1
+    )
+
+
 def _subset(n: int, wanted: int) -> npt.NDArray[np.int64]:
     if wanted >= n:
         return np.arange(n, dtype=np.int64)
@@ -166,13 +260,29 @@ def register_scan(
     angles = np.asarray(scan.angles[idx], dtype=np.float64)
     max_range = float(min(scan.max_range, o.max_range or scan.max_range))
     z = np.where(z > max_range, max_range, z)
-    caster = ExactRayCaster(reference, RayCastOptions(unknown_is_occupied=False))
     offset = np.asarray(laser_offset, dtype=np.float64)
-    use_features = bool(scan_lines) and line_extractor is not None
-    sigma_theta = math.radians(o.asf_sigma_deg)
     centre = np.asarray(predicted, dtype=np.float64).copy()
+    endpoint_mode = o.similarity == "endpoint"
+    field: _DistanceField | None = None
+    returned = np.isfinite(z) & (z > 0) & (z < max_range)
+    if endpoint_mode:
+        z_ret, a_ret = z[returned], angles[returned]
+        spread = np.radians([-10.0, 0.0, 10.0])
+        around = centre[None, :] + np.column_stack([np.zeros((3, 2)), spread])
+        ends = _endpoints(compose(around, offset), z_ret, a_ret).reshape(-1, 2)
+        if ends.size == 0:
+            ends = centre[None, :2]
+        margin = o.endpoint_margin + o.endpoint_max_distance
+        field = _DistanceField.around(reference, ends, margin, o.endpoint_max_distance)
+    use_features = bool(scan_lines) and line_extractor is not None
+    caster = (
+        ExactRayCaster(reference, RayCastOptions(unknown_is_occupied=False))
+        if use_features or not endpoint_mode
+        else None
+    )
+    sigma_theta = math.radians(o.asf_sigma_deg)
     reference_lines: Sequence[LineFeature] = ()
-    if use_features and line_extractor is not None:
+    if use_features and line_extractor is not None and caster is not None:
         # Line directions in the laser frame depend on the heading only (a translation moves
         # their rho, not their theta): extract the reference lines once, at the prediction,
         # and turn them by each candidate's heading difference.
@@ -189,15 +299,25 @@ def register_scan(
 
     def certainty(candidates: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         lasers = compose(candidates, offset)
-        zhat = caster.ranges(lasers, angles, max_range)
-        sim, count = risf(
-            z,
-            zhat,
-            max_range,
-            sigma0=o.sigma0,
-            sigma_per_metre=o.sigma_per_metre,
-            skip_unmapped=o.skip_unmapped,
-        )
+        if field is not None:
+            d = field.at(_endpoints(lasers, z[returned], angles[returned]))
+            count = np.full(len(candidates), float(returned.sum()))
+            sim = (
+                np.exp(-0.5 * (d / o.endpoint_sigma) ** 2).mean(axis=1)
+                if returned.any()
+                else np.zeros(len(candidates))
+            )
+        else:
+            assert caster is not None  # built whenever RISF is the similarity
+            zhat = caster.ranges(lasers, angles, max_range)
+            sim, count = risf(
+                z,
+                zhat,
+                max_range,
+                sigma0=o.sigma0,
+                sigma_per_metre=o.sigma_per_metre,
+                skip_unmapped=o.skip_unmapped,
+            )
         sim = np.where(count >= o.min_beams, sim, 0.0)
         score = sim
         if use_features:
@@ -218,23 +338,38 @@ def register_scan(
             score = score * np.exp(-0.5 * np.sum((d / prior_sigma[None, :]) ** 2, axis=1))
         return score, sim, count
 
-    steps = np.array([o.step_xy, o.step_xy, math.radians(o.step_theta_deg)])
+    steps0 = np.array([o.step_xy, o.step_xy, math.radians(o.step_theta_deg)])
     min_steps = np.array([o.min_step_xy, o.min_step_xy, math.radians(o.min_step_theta_deg)])
-    best_value, best_count = 0.0, 0.0
-    iterations = 0
-    while iterations < o.max_iterations:
-        iterations += 1
-        candidates = centre[None, :] + CANDIDATE_OFFSETS * steps[None, :]
-        candidates[:, 2] = wrap_angle(candidates[:, 2])
-        scores, values, counts = certainty(candidates)
-        best = int(np.argmax(scores))
-        best_value, best_count = float(values[best]), float(counts[best])
-        if best != 0 and scores[best] > scores[0]:
-            centre = candidates[best]
-        else:
-            steps = steps / 2.0
-            if np.all(steps < min_steps):
-                break
+
+    def search(start: FloatArray) -> tuple[FloatArray, float, float, int]:
+        """Hill-climb the 27-candidate grid from ``start``: pose, certainty, beams, rounds."""
+        centre, steps = start.copy(), steps0.copy()
+        best_value, best_count, rounds = 0.0, 0.0, 0
+        while rounds < o.max_iterations:
+            rounds += 1
+            candidates = centre[None, :] + CANDIDATE_OFFSETS * steps[None, :]
+            candidates[:, 2] = wrap_angle(candidates[:, 2])
+            scores, values, counts = certainty(candidates)
+            best = int(np.argmax(scores))
+            best_value, best_count = float(values[best]), float(counts[best])
+            if best != 0 and scores[best] > scores[0]:
+                centre = candidates[best]
+            else:
+                steps = steps / 2.0
+                if np.all(steps < min_steps):
+                    break
+        return centre, best_value, best_count, rounds
+
+    centre, best_value, best_count, iterations = search(origin)
+    if best_value < o.threshold:
+        # The odometry heading can be off by more than the local search reaches: try again
+        # from turned starts and keep the most certain result.
+        for turn in o.retry_turns_deg:
+            start = origin + np.array([0.0, 0.0, math.radians(turn)])
+            pose, value, count, rounds = search(start)
+            iterations += rounds
+            if value > best_value:
+                centre, best_value, best_count = pose, value, count
     return RegistrationResult(
         pose=(float(centre[0]), float(centre[1]), float(centre[2])),
         certainty=best_value,

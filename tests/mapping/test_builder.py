@@ -124,3 +124,19 @@ def test_intel_first_scans_registered_beat_raw_odometry():
     assert ate(poses) < 0.1 * ate(odo)
     assert ate(poses) < 1.0
     assert len(Trajectory(t, poses)) == 120
+
+
+def test_a_correction_beyond_the_limit_is_discarded_and_the_limit_grows_with_discards():
+    grid = _corridor()
+    truth = np.array([[2.0, 2.0, 0.0], [2.2, 2.0, 0.0], [2.4, 2.0, 0.0], [2.6, 2.0, 0.0]])
+    odo = truth.copy()
+    odo[2:, 1] += 0.3  # odometry jumps 0.3 m sideways before scan 2 and stays off
+    scans = _scans(grid, truth, odo)
+    b = MapBuilder(MapBuilderOptions(max_correction_xy=0.2))
+    outcomes = b.add_all(scans)
+    assert [o.accepted for o in outcomes] == [True, True, False, True]
+    assert outcomes[2].events[1] == "RegistrationFailed"
+    # scan 3 may correct up to 2 x 0.2 m (one scan discarded before it): it is back on truth
+    assert outcomes[3].pose[1] == pytest.approx(2.0, abs=0.03)
+    free = MapBuilder(MapBuilderOptions(max_correction_xy=None)).add_all(scans)
+    assert all(o.accepted for o in free)

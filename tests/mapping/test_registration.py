@@ -80,3 +80,36 @@ def test_features_steer_the_search_only_through_the_heading():
     )
     assert result.feature_matching
     assert abs(result.pose[2] - truth[2]) < math.radians(0.5)
+
+
+@pytest.mark.parametrize("error", [(0.12, -0.08, 0.03), (-0.1, 0.1, -0.04)])
+def test_endpoint_similarity_recovers_the_true_pose(error):
+    grid = _room()
+    truth = np.array([4.0, 3.0, 0.4])
+    scan = _scan_at(grid, truth)
+    options = RegistrationOptions(similarity="endpoint", beams=181)
+    result = register_scan(scan, truth + np.array(error), grid, options)
+    assert result.accepted
+    assert math.hypot(result.pose[0] - truth[0], result.pose[1] - truth[1]) < 0.03
+    assert abs(result.pose[2] - truth[2]) < math.radians(1.0)
+
+
+def test_endpoint_similarity_discards_a_scan_from_elsewhere():
+    grid = _room()
+    scan = _scan_at(grid, np.array([10.0, 1.5, 2.5]))
+    options = RegistrationOptions(similarity="endpoint")
+    assert not register_scan(scan, np.array([4.0, 3.0, 0.4]), grid, options).accepted
+
+
+def test_turned_restarts_recover_a_heading_error_the_single_search_misses():
+    grid = _room()
+    truth = np.array([4.0, 3.0, 0.4])
+    scan = _scan_at(grid, truth)
+    start = truth + np.array([0.0, 0.0, math.radians(40.0)])
+    single = register_scan(scan, start, grid, RegistrationOptions(retry_turns_deg=()))
+    retried = register_scan(scan, start, grid, RegistrationOptions(retry_turns_deg=(-16, -32)))
+    assert not single.accepted
+    assert retried.accepted
+    assert abs(retried.pose[2] - truth[2]) < math.radians(0.5)
+    assert retried.certainty > single.certainty
+    assert retried.iterations > single.iterations
