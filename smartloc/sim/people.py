@@ -13,8 +13,14 @@ robot, stay there until ``duration_s`` after the start, then walk back the way t
 resume their routes. Nobody walks into the robot: a person whose next step would come too close
 walks round it on a circle at a safe distance (and waits only when a wall leaves no room).
 
+Walkers give way to each other: a person on a route whose next step would come within both
+radii (+5 cm) of another walker walks round that person instead (passing on a fixed side when
+they meet head on) and, after two seconds of waiting, squeezes past so a narrow route never
+blocks for ever. People gathering in a crowd do not give way.
+
 Randomness: person ``i`` draws from its own generator spawned from the people's
-:class:`numpy.random.SeedSequence`, so adding people never changes the ones already there.
+:class:`numpy.random.SeedSequence`, so adding people never changes the draws (size, speed,
+start) of the ones already there.
 The stepping is scalar Python on purpose: a few dozen people cost less that way than numpy
 calls on tiny arrays.
 """
