@@ -23,7 +23,8 @@ localizers:
       beams: 30
       sensor_model: likelihood_field
       likelihood_field: {sigma_hit: 0.25, z_hit: 0.8, z_rand: 0.2}   # soft: walking visitors
-      global_injection: 0.01         # keeps v(s) meaningful in global mode
+      global_injection: 0.05
+      global_tempering: 0.2          # one scan cannot collapse the belief on a look-alike
       estimate: mean
       alpha_slow: 0.01               # augmented MCL: inject samples when the match
       alpha_fast: 0.2                # drops (a kidnapping) [R, Thrun et al. 8.3.5]

@@ -2,7 +2,7 @@
 # the robot starts lost and explores; MCL converges and LocSucc switches it to planned motion;
 # at 12 s the twelve nearest visitors gather round it for 28 s (update skipped, "Please move
 # back.", odometry pose), then leave and localization is normal again; at 55 s the robot is
-# carried to the far gallery, the net notices (NotLocSucc), and global localization finds it
+# carried into gallery A, the net notices (NotLocSucc), and global localization finds it
 # again. 72 simulated seconds at 10 scans per second: 720 cycles.
 format: 1
 name: fig9_crowd_and_kidnap
@@ -11,5 +11,5 @@ duration_s: 72
 crowds:
   - {time_s: 12, duration_s: 28, count: 12, distance_m: 0.75}
 kidnaps:
-  - {time_s: 55, to: [5.0, 28.5, 90]}
+  - {time_s: 55, to: [8.0, 10.5, 180]}
 judge: {tolerance_m: 0.5, localize_within_cycles: 40, recover_within_cycles: 60}
