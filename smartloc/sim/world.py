@@ -530,7 +530,18 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                 )
             )
     elif isinstance(spec, list):
+        first: dict[str, int] = {}
         for i, given in enumerate(spec):
+            if given.id in first:
+                out.append(
+                    Diagnostic(
+                        f"subdivision id {given.id!r} is used twice (first at "
+                        f"subdivisions[{first[given.id]}])",
+                        path=("subdivisions", i, "id"),
+                        hint="give every subdivision its own id",
+                    )
+                )
+            first.setdefault(given.id, i)
             if not is_convex(given.polygon):
                 out.append(
                     Diagnostic(
