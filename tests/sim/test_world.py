@@ -113,9 +113,17 @@ def test_semantic_errors_name_the_key_and_the_fix(tmp_path: Path) -> None:
 def test_non_convex_given_subdivision_is_refused(tmp_path: Path) -> None:
     bad = MINIMAL + (
         "subdivisions:\n  - {id: E1, polygon: [[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [0, 3]]}\n"
+        "  - {id: E1, polygon: [[4, 0], [6, 0], [6, 4], [4, 4]]}\n"
     )
-    with pytest.raises(ConfigError, match="not convex"):
+    with pytest.raises(ConfigError, match="not convex") as err:
         load_world(write(tmp_path, bad))
+    assert "used twice" in str(err.value)
+
+
+def test_given_subdivisions_are_kept_counter_clockwise(tmp_path: Path) -> None:
+    ok = MINIMAL + "subdivisions:\n  - {id: A, polygon: [[0, 4], [6, 4], [6, 0], [0, 0]]}\n"
+    (cell,) = load_world(write(tmp_path, ok)).cells
+    assert cell.id == "A" and cell.area == 24.0 and cell.centroid == (3.0, 2.0)
 
 
 def test_self_intersecting_free_space_is_refused(tmp_path: Path) -> None:
