@@ -1,0 +1,242 @@
+"""The ``lem`` localizer and ``lem_monitor``: a distribution over subdivisions every cycle.
+
+The localizer keeps the sonar ring readings (and, optionally, the laser scans) of the last
+``window_s`` seconds with their odometry poses. At each update it chains them into the current
+robot frame, runs one LEM matching step (:func:`smartloc_lem.match.match`) and one Bayes step
+over the subdivisions: the prediction with the transition matrix from the odometer travel
+since the previous update (Eq. 5–6), the update with the normalised ``p_rpt·p_2d`` (Eq. 7),
+and ``P_final`` with the direction rate (Eq. 8). The estimate is the most probable
+subdivision's centroid with the heading of its best 2DSM angle; its covariance is that of a
+uniform position over the subdivision's bounding box. Figures: ``lem_p_best`` (``P_final`` of
+the best subdivision), ``lem_best`` (its index), ``lem_stable_cycles`` (updates it has stayed
+the best) and ``lem_located`` (1 when ``lem_p_best ≥ locate_threshold`` for at least
+``stable_cycles`` updates, else 0).
+
+``lem_monitor`` raises ``SubdivisionLocated`` on every cycle in which a localizer reports
+``lem_located = 1`` (a level, not an edge: the net decides what to do with it).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+from pydantic import BaseModel, ConfigDict, Field
+
+from smartloc.hookspecs import (
+    CycleView,
+    Estimate,
+    MonitorOutput,
+    SampleMode,
+    SetupContext,
+)
+from smartloc.io.records import LaserScan
+from smartloc.se2 import Pose2D, inverse, transform_points
+from smartloc.sources import Frame
+from smartloc_lem.bayes import (
+    BayesOptions,
+    final_probability,
+    predict,
+    transition_matrix,
+    update,
+)
+from smartloc_lem.lemset import LemSet, load_lemset
+from smartloc_lem.match import match
+
+__all__ = [
+    "LemLocalizer",
+    "LemLocalizerOptions",
+    "LemMonitor",
+    "LemMonitorOptions",
+    "create_localizer",
+    "create_monitor",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+class LemLocalizerOptions(BaseModel):
+    """Options of the ``lem`` localizer."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    lemset: str = Field(
+        description="LEM set file from 'smartloc lem build' (relative to the config file)."
+    )
+    sensor: Literal["sonar", "laser", "both"] = Field(
+        "sonar", description="Which readings build the CLEM [S sonar; laser optional]."
+    )
+    window_s: float = Field(2.0, gt=0, description="Accumulation window, seconds [G].")
+    sonar_max_range_m: float = Field(5.0, gt=0, description="Sonar no-return range, m [S].")
+    locate_threshold: float = Field(
+        0.5, gt=0, le=1, description="Located needs P_final of the best at least this [G]."
+    )
+    stable_cycles: int = Field(3, ge=1, description="...for this many updates in a row [G].")
+    use_orientation: bool = Field(True, description="Use p_dir in Eq. (8).")
+    bayes: BayesOptions = Field(default_factory=BayesOptions)
+
+
+class LemLocalizer:
+    """Global localization over the convex subdivisions of a LEM set."""
+
+    def __init__(self, options: LemLocalizerOptions, lemset: LemSet) -> None:
+        self.options = options
+        self.lemset = lemset
+        m = len(lemset)
+        self.probability: FloatArray = np.full(m, 1.0 / m)
+        self.final: FloatArray = np.full(m, 1.0 / m)
+        self._heading: FloatArray = np.zeros(m)
+        self._readings: deque[tuple[float, FloatArray, FloatArray]] = deque()
+        self._odom = np.zeros(3)
+        self._time = 0.0
+        self._travel = 0.0
+        self._best = -1
+        self._stable = 0
+        n = 16
+        self._sonar_angles = 2 * np.pi * np.arange(n) / n
+        lo = np.array([p.min(axis=0) for p in lemset.polygons])
+        hi = np.array([p.max(axis=0) for p in lemset.polygons])
+        self._var_xy = (hi - lo) ** 2 / 12.0
+
+    def _add(self, time: float, odom: FloatArray, local: FloatArray, ranges: FloatArray) -> None:
+        self._readings.append((time, transform_points(odom, local), ranges))
+        while self._readings and self._readings[0][0] < time - self.options.window_s:
+            self._readings.popleft()
+
+    def predict(self, motion: Pose2D, frame: Frame) -> None:
+        """Keep the frame's sonar ring reading and the odometer travel."""
+        self._travel += math.hypot(motion.x, motion.y)
+        self._odom = frame.odometry.as_array()
+        self._time = frame.time
+        if frame.sonar is not None and self.options.sensor in ("sonar", "both"):
+            r = np.asarray(frame.sonar, dtype=np.float64)
+            if len(r) != len(self._sonar_angles):
+                self._sonar_angles = 2 * np.pi * np.arange(len(r)) / len(r)
+            ok = np.isfinite(r) & (r > 0) & (r < self.options.sonar_max_range_m)
+            a = self._sonar_angles[ok]
+            local = np.column_stack([r[ok] * np.cos(a), r[ok] * np.sin(a)])
+            self._add(frame.time, self._odom, local, r[ok])
+
+    def update(self, scan: LaserScan, world_map: Any) -> None:
+        """One LEM matching step and one Bayes step over the subdivisions."""
+        if self.options.sensor in ("laser", "both"):
+            r = np.asarray(scan.ranges, dtype=np.float64)
+            a = scan.angle_min + scan.angle_increment * np.arange(len(r))
+            ok = np.isfinite(r) & (r > 0) & (r < scan.max_range)
+            local = np.column_stack([r[ok] * np.cos(a[ok]), r[ok] * np.sin(a[ok])])
+            local = transform_points(scan.laser_offset.as_array(), local)
+            self._add(self._time, self._odom, local, r[ok])
+        if not self._readings:
+            return
+        pts = np.vstack([p for _t, p, _r in self._readings])
+        ranges = np.concatenate([r for _t, _p, r in self._readings])
+        current = transform_points(inverse(self._odom), pts)
+        step = match(
+            self.lemset,
+            current,
+            ranges,
+            bayes=self.options.bayes,
+            use_orientation=self.options.use_orientation,
+        )
+        t = transition_matrix(self.lemset.distances, self._travel, self.options.bayes)
+        self._travel = 0.0
+        self.probability = update(predict(self.probability, t), step.likelihood)
+        self.final = (
+            final_probability(self.probability, step.p_dir, self.options.bayes)
+            if self.options.use_orientation
+            else self.probability
+        )
+        self._heading = step.heading
+        best = int(np.argmax(self.final))
+        self._stable = self._stable + 1 if best == self._best else 1
+        self._best = best
+
+    def estimate(self) -> Estimate:
+        """The most probable subdivision's centroid, with the distribution's figures."""
+        j = self._best if self._best >= 0 else int(np.argmax(self.final))
+        cx, cy = self.lemset.centroids[j]
+        cov = np.diag([self._var_xy[j, 0], self._var_xy[j, 1], math.radians(5.0) ** 2])
+        p_best = float(self.final[j])
+        located = (
+            self._best >= 0
+            and p_best >= self.options.locate_threshold
+            and self._stable >= self.options.stable_cycles
+        )
+        return Estimate(
+            pose=Pose2D(float(cx), float(cy), float(self._heading[j])),
+            covariance=cov,
+            figures={
+                "lem_p_best": p_best,
+                "lem_best": float(j),
+                "lem_stable_cycles": float(self._stable),
+                "lem_located": 1.0 if located else 0.0,
+            },
+        )
+
+    def subdivision(self) -> str:
+        """Name of the currently most probable subdivision."""
+        return self.lemset.ids[self._best if self._best >= 0 else int(np.argmax(self.final))]
+
+    def set_sample_mode(self, mode: SampleMode) -> None:
+        """The LEM localizer has no samples; nothing to switch."""
+
+    def anchor(self, pose: Pose2D, covariance: FloatArray) -> None:
+        """Put all the probability on the subdivision holding ``pose`` (a known fix)."""
+        inside = [j for j, p in enumerate(self.lemset.polygons) if _inside(p, (pose.x, pose.y))]
+        if inside:
+            self.probability = np.zeros(len(self.lemset))
+            self.probability[inside[0]] = 1.0
+            self.final = self.probability.copy()
+        del covariance
+
+
+def _inside(poly: FloatArray, point: tuple[float, float]) -> bool:
+    x, y = point
+    x0, y0 = poly[:, 0], poly[:, 1]
+    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    crosses = (y0 > y) != (y1 > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xi = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
+    return bool(np.count_nonzero(crosses & (x < xi)) % 2 == 1)
+
+
+def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> LemLocalizer:
+    """Factory of the ``lem`` localizer: loads the LEM set (relative to the config's folder)."""
+    path = Path(options.lemset)
+    if not path.is_absolute():
+        path = context.base_dir / path
+    return LemLocalizer(options, load_lemset(path))
+
+
+class LemMonitorOptions(BaseModel):
+    """Options of ``lem_monitor``."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    localizer: str = Field("lem", description="Config name of the lem localizer to watch.")
+
+
+class LemMonitor:
+    """Raises ``SubdivisionLocated`` while the watched localizer reports ``lem_located = 1``."""
+
+    def __init__(self, options: LemMonitorOptions) -> None:
+        self.options = options
+
+    def evaluate(self, view: CycleView) -> MonitorOutput:
+        """The event of this cycle, and the watched figures."""
+        est = view.estimates.get(self.options.localizer)
+        if est is None:
+            return MonitorOutput()
+        figures = {k: float(v) for k, v in est.figures.items() if k.startswith("lem_")}
+        events = ("SubdivisionLocated",) if figures.get("lem_located", 0.0) >= 1.0 else ()
+        return MonitorOutput(events=events, figures=figures)
+
+
+def create_monitor(options: LemMonitorOptions, context: SetupContext) -> LemMonitor:
+    """Factory of ``lem_monitor``."""
+    del context
+    return LemMonitor(options)
