@@ -3,7 +3,12 @@
 Two figures against targets (issue "Map building"): the 910 Intel scans registered and mapped
 in at most 30 s on one core, and one HIMM update of a 361-beam scan in at most 1 ms. The run
 also evaluates the registered trajectory with the relation metric of Kümmerle et al. on the 92
-Intel relations (and the 70 shorter than 60 s) beside raw odometry and the GMapping poses.
+Intel relations (and the 70 shorter than 60 s) beside raw odometry and the GMapping poses, and
+overlays the map of the CMU Wean log ``robotdata1`` (registered, and raw odometry) on the given
+``wean.dat`` map: the fraction of its occupied cells within 10 cm of a given wall.
+
+Both wall-clock and process CPU seconds are reported: the run is single-threaded, so CPU
+seconds are what one core needs even when the machine is shared.
 """
 
 from __future__ import annotations
@@ -54,6 +59,33 @@ def _accuracy(trajectory: Any, relations: Any) -> dict[str, Any]:
     return {"all": full.to_dict(), "under_60_s": short.to_dict()}
 
 
+def _wean_overlay(wean_dir: Path) -> dict[str, Any]:
+    from smartloc.io.robot_log import read_log
+    from smartloc.mapping import MapBuilder, MapBuilderOptions
+    from smartloc.mapping.overlay import overlay_maps
+    from smartloc.maps.wean import read_wean_map
+
+    files = {"map": wean_dir / "wean.dat.gz", "log": wean_dir / "robotdata1.log.gz"}
+    for path in files.values():
+        if not path.exists():
+            raise UserError(f"{path} is missing; pass --data pointing at shared/data/laser")
+    given = read_wean_map(files["map"])
+    log = read_log(files["log"])
+    out: dict[str, Any] = {"log": files["log"].name, "scans": len(log.scans)}
+    for name, register in (("registered", True), ("raw_odometry", False)):
+        builder = MapBuilder(MapBuilderOptions(register_scans=register))
+        t0 = time.perf_counter()
+        builder.add_all(log.scans)
+        seconds = time.perf_counter() - t0
+        overlay = overlay_maps(builder.grid.to_occupancy_grid(), given)
+        out[name] = {
+            **overlay.to_dict(),
+            "discarded": builder.summary()["discarded"],
+            "seconds": seconds,
+        }
+    return out
+
+
 def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -> dict[str, Any]:
     """Register and map the Intel log, time it and evaluate it.
 
@@ -94,9 +126,9 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
         line_detector=scan_lines,
         simulated_lines=simulated if features else None,
     )
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     builder.add_all(log.scans)
-    seconds = time.perf_counter() - t0
+    seconds, cpu_seconds = time.perf_counter() - t0, time.process_time() - c0
     stamps = np.array([s.timestamp for s in log.scans])
     odometry = Trajectory(stamps, np.array([s.odometry for s in log.scans], dtype=np.float64))
     registered = Trajectory(*builder.trajectory())
@@ -105,8 +137,10 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
         "mapping": {
             "scans": len(log.scans),
             "seconds": seconds,
+            "cpu_seconds": cpu_seconds,
             "target_seconds": TARGET_MAPPING_S,
             "meets_target": seconds <= TARGET_MAPPING_S,
+            "meets_target_cpu": cpu_seconds <= TARGET_MAPPING_S,
             "scans_per_second": len(log.scans) / seconds,
             **builder.summary(),
         },
@@ -117,6 +151,7 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
             "raw_odometry": _accuracy(odometry, relations),
             "gmapping": _accuracy(read_tum(files["gmapping"]), relations),
         },
+        "wean_overlay": _wean_overlay(data_dir / "cmu-wean"),
     }
 
 
@@ -127,7 +162,7 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
     type=click.Path(path_type=Path, file_okay=False),
     default=_DATA,
     show_default="../shared/data/laser",
-    help="Folder of the Intel log, GMapping poses and relations.",
+    help="Folder of the Intel log, GMapping poses, relations and cmu-wean/.",
 )
 @click.option("--repeat", type=click.IntRange(min=1), default=50, show_default=True)
 @click.option("--features", is_flag=True, help="Add Hough feature matching (ASF).")
@@ -155,8 +190,9 @@ def command(data_dir: Path, repeat: int, features: bool, fmt: str) -> None:
     m = results["mapping"]
     console = out_console()
     console.print(
-        f"mapping: {m['scans']} scans in {m['seconds']:.1f} s ({m['scans_per_second']:.0f}/s;"
-        f" target {TARGET_MAPPING_S:.0f} s), {m['discarded']} discarded"
+        f"mapping: {m['scans']} scans in {m['seconds']:.1f} s wall, {m['cpu_seconds']:.1f} s CPU"
+        f" ({m['scans_per_second']:.0f}/s; target {TARGET_MAPPING_S:.0f} s),"
+        f" {m['discarded']} discarded"
     )
     for method, stats in results["himm_update_361_beams_us"].items():
         console.print(f"HIMM {method}: {stats['median_us']:.0f} µs median per 361-beam scan")
@@ -165,4 +201,10 @@ def command(data_dir: Path, repeat: int, features: bool, fmt: str) -> None:
         console.print(
             f"{name}: {a['mean']:.3f} ± {a['std']:.3f} m on all relations,"
             f" {s['mean']:.3f} ± {s['std']:.3f} m on those under 60 s"
+        )
+    w = results["wean_overlay"]
+    for name in ("registered", "raw_odometry"):
+        console.print(
+            f"CMU Wean {w['log']} {name}: {w[name]['fraction_within']:.1%} of map-occupied cells"
+            f" within {w[name]['tolerance_m'] * 100:.0f} cm of a wean.dat wall"
         )
