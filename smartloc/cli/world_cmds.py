@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import click
 from rich.table import Table
@@ -114,6 +114,27 @@ def check(world_name: str, fmt: str) -> None:
     type=click.Path(exists=True, dir_okay=False, path_type=Path),
     help="A TUM trajectory (e.g. truth.tum from smartloc sim) to draw.",
 )
+@click.option(
+    "--at",
+    "at_time",
+    type=click.FloatRange(min=0),
+    default=None,
+    help="Snapshot: simulate to this time (s), draw the people, the robot and its scan.",
+)
+@click.option(
+    "--people",
+    type=click.IntRange(min=0),
+    default=None,
+    help="With --at: number of people (default: the world's).",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="With --at: the seed.")
+@click.option(
+    "--mode",
+    type=click.Choice(["random", "planned", "stop"]),
+    default="stop",
+    show_default=True,
+    help="With --at: the robot's motion mode.",
+)
 @format_option
 def render(
     world_name: str,
@@ -121,15 +142,23 @@ def render(
     subdivisions: bool,
     routes: bool,
     trajectory: Path | None,
+    at_time: float | None,
+    people: int | None,
+    seed: int,
+    mode: Literal["random", "planned", "stop"],
     fmt: str,
 ) -> None:
     """Draw a world: walls, obstacles, subdivisions with their ids, people's routes.
+
+    With --at, the world is simulated up to that time first and the picture shows the people,
+    the robot and its laser scan then (e.g. the crowd of the exhibition hall at t = 90 s).
 
     \b
     Examples:
       smartloc world render exhibition_hall -o hall.png
       smartloc world render office_floor -o office.svg --no-routes
       smartloc world render exhibition_hall -o run.png --trajectory out/truth.tum
+      smartloc world render exhibition_hall -o crowd.png --at 90 --people 20 --seed 4
     """
     from smartloc.sim.render import render_world
     from smartloc.sim.world import load_world
@@ -140,11 +169,48 @@ def render(
         from smartloc.io.tum import read_tum
 
         truth = read_tum(trajectory).poses
-    path = render_world(w, output, show_subdivisions=subdivisions, show_routes=routes, truth=truth)
+    crowd = robot = scan = None
+    if at_time is not None:
+        crowd, robot, scan = _snapshot(w, at_time, people, seed, mode)
+    path = render_world(
+        w,
+        output,
+        show_subdivisions=subdivisions,
+        show_routes=routes and at_time is None,
+        truth=truth,
+        people=crowd,
+        robot=robot,
+        scan=scan,
+    )
     if fmt == "json":
         emit_json({"world": w.name, "output": str(path), "subdivisions": len(w.cells)})
     else:
         out_console().print(f"wrote {path} ({w.name}, {len(w.cells)} convex subdivisions)")
+
+
+def _snapshot(
+    world: Any, at_time: float, people: int | None, seed: int, mode: str
+) -> tuple[Any, tuple[float, float, float], tuple[Any, Any]]:
+    """People, robot pose and laser end points after simulating to ``at_time``."""
+    import numpy as np
+
+    from smartloc.sim.simulator import SimOptions, Simulator
+
+    sim = Simulator(world, SimOptions.model_validate({"initial_mode": mode}), seed=seed,
+                    people=people)  # fmt: skip
+    frame = sim.step()
+    while frame.time < at_time - 1e-9 or frame.scan is None:
+        frame = sim.step()
+    assert frame.scan is not None and frame.truth is not None
+    t = frame.truth
+    ok = frame.scan.valid
+    ang = frame.scan.angles[ok] + t.theta
+    rng = frame.scan.ranges[ok]
+    return (
+        sim.crowd.discs(),
+        (t.x, t.y, t.theta),
+        (t.x + rng * np.cos(ang), t.y + rng * np.sin(ang)),
+    )
 
 
 @world.command("map")

@@ -30,6 +30,9 @@ def render_world(
     show_routes: bool = True,
     truth: npt.ArrayLike | None = None,
     odometry: npt.ArrayLike | None = None,
+    people: npt.ArrayLike | None = None,
+    robot: tuple[float, float, float] | None = None,
+    scan: tuple[npt.ArrayLike, npt.ArrayLike] | None = None,
     dpi: int = 110,
 ) -> Path:
     """Draw a world to an image file (format from the suffix: .png, .svg, .pdf).
@@ -41,6 +44,9 @@ def render_world(
         show_routes: Draw people's loops (dashed) and wander regions (hatched).
         truth: Optional ``(N, 3)`` true poses to draw as a path.
         odometry: Optional ``(N, 3)`` odometry poses to draw as a dotted path.
+        people: Optional ``(P, 3)`` people discs ``x, y, r`` to draw (a snapshot).
+        robot: Optional robot pose ``(x, y, theta)`` (radians) to draw instead of the start.
+        scan: Optional laser end points ``(xs, ys)`` in the world frame to draw.
         dpi: Resolution of raster output.
 
     Returns:
@@ -120,9 +126,19 @@ def render_world(
         if odometry is not None:
             o = np.asarray(odometry).reshape(-1, 3)
             ax.plot(o[:, 0], o[:, 1], ":", color="tab:red", lw=1.0, label="odometry")
-        sx, sy, sth = world.model.robot.start
+        if people is not None:
+            for px, py, pr in np.asarray(people, dtype=float).reshape(-1, 3):
+                ax.add_patch(patches.Circle((px, py), pr, facecolor="tab:red", alpha=0.7, lw=0))
+        if scan is not None:
+            xs, ys = (np.asarray(v, dtype=float) for v in scan)
+            ax.plot(xs, ys, ".", color="tab:blue", ms=2.0)
+        if robot is None:
+            sx, sy, sdeg = world.model.robot.start
+            sth = math.radians(sdeg)
+        else:
+            sx, sy, sth = robot
         ax.add_patch(patches.Circle((sx, sy), world.model.robot.radius_m, color="tab:green"))
-        th = math.radians(sth)
+        th = sth
         ax.arrow(sx, sy, 0.6 * math.cos(th), 0.6 * math.sin(th), width=0.05, color="tab:green")
         for gx, gy in world.model.goals:
             ax.plot(gx, gy, "*", color="tab:purple", ms=8)

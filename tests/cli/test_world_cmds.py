@@ -98,3 +98,14 @@ def test_committed_world_schema_is_current_and_validates_the_bundled_worlds(
         jsonschema.validate(yaml.safe_load(path.read_text(encoding="utf-8")), schema)
     with __import__("pytest").raises(jsonschema.ValidationError):
         jsonschema.validate({"name": "x", "walls": [{"kind": "spline"}], "robot": {}}, schema)
+
+
+def test_world_render_snapshot_at_a_time(tmp_path: Path) -> None:
+    out = tmp_path / "crowd.png"
+    r = CliRunner().invoke(
+        main,
+        ["world", "render", "corridor", "-o", str(out), "--at", "2", "--people", "3",
+         "--seed", "1", "--mode", "random"],
+    )  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert out.read_bytes()[:4] == b"\x89PNG"
