@@ -161,7 +161,7 @@ def _gantt_plot(cycles: Sequence[Mapping[str, Any]], places: Sequence[str]) -> s
     import matplotlib.pyplot as plt
 
     marked = [set((c.get("marking") or {}).keys()) for c in cycles]
-    names = list(places) or sorted(set().union(*marked)) if marked else list(places)
+    names = list(places) if places else sorted(set().union(*marked))
     fig, ax = plt.subplots(figsize=(10, 0.3 * len(names) + 1.2))
     for row, place in enumerate(names):
         spans: list[tuple[int, int]] = []
