@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smartloc.sim.motion import GridPlanner
 from smartloc.sim.people import Crowd, PersonState
@@ -102,3 +104,19 @@ def test_crowd_event_gathers_people_round_the_robot_then_they_leave(
     assert during >= before + 5
     assert after <= before + 1
     assert all(p.state == PersonState.ROUTE for p in people.people)
+
+
+@settings(max_examples=6, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(1, 30))
+def test_any_seed_and_head_count_keeps_people_out_of_walls_and_off_the_robot(
+    seed: int, count: int
+) -> None:
+    hall = load_world("exhibition_hall")
+    planner = GridPlanner.from_grid(rasterize_world(hall, 0.1), 0.3)
+    people = Crowd(hall, count, np.random.SeedSequence(seed), planner, 0.3)
+    robot = (3.9, 14.5)
+    for k in range(150):
+        people.step(k * 0.1, 0.1, robot)
+    d = people.discs()
+    assert np.all(hall.clearance(d[:, :2]) >= d[:, 2] - 1e-6)
+    assert np.all(np.hypot(d[:, 0] - robot[0], d[:, 1] - robot[1]) - d[:, 2] >= 0.3)
