@@ -57,6 +57,14 @@ def _line_detectors() -> tuple[Any, Any]:
 )
 @click.option("--no-register", is_flag=True, help="Place scans at their odometry poses.")
 @click.option(
+    "--poses",
+    "poses_file",
+    type=click.Path(path_type=Path),
+    default=None,
+    help="Place scans at these known poses (TUM trajectory matched by timestamp) instead of "
+    "registering them, e.g. the GMapping poses; implies --no-register.",
+)
+@click.option(
     "--features/--no-features",
     default=False,
     show_default=True,
@@ -88,6 +96,7 @@ def build(
     log_file: Path,
     himm: str,
     no_register: bool,
+    poses_file: Path | None,
     features: bool,
     resolution: float,
     max_scans: int | None,
@@ -103,8 +112,10 @@ def build(
     summary.json into --out.
 
     \b
-    Example:
+    Examples:
       smartloc map build ../shared/data/laser/intel-910-raw.clf.gz --out runs/intel-map
+      smartloc map build ../shared/data/laser/intel-910-raw.clf.gz \
+          --poses ../shared/data/laser/intel-910-gmapping.tum.gz --out runs/intel-gmapping
     """
     from rich.progress import Progress
 
@@ -123,9 +134,11 @@ def build(
         )
     log = read_log(log_file)
     scans = log.scans[:max_scans] if max_scans else log.scans
+    if poses_file is not None:
+        scans = _at_known_poses(scans, poses_file)
     options = MapBuilderOptions(
         himm=HimmOptions(method=himm, resolution=resolution),
-        register_scans=not no_register,
+        register_scans=not no_register and poses_file is None,
     )
     scan_lines, simulated = _line_detectors()
     builder = MapBuilder(
@@ -156,6 +169,30 @@ def build(
         f" {summary['feature_matching_scans']};"
         f" map {grid.width}x{grid.height} cells at {grid.resolution} m -> {out_dir}/"
     )
+
+
+def _at_known_poses(scans: Any, poses_file: Path) -> Any:
+    """The scans with their odometry replaced by the known pose of the same timestamp."""
+    import dataclasses
+
+    from smartloc.errors import InputFileError
+    from smartloc.io.tum import read_tum
+    from smartloc.se2 import Pose2D
+
+    trajectory = read_tum(poses_file)
+    index = trajectory.index_of([s.timestamp for s in scans])
+    missing = int((index < 0).sum())
+    if missing:
+        first = next(s.timestamp for s, i in zip(scans, index, strict=True) if i < 0)
+        raise InputFileError.single(
+            f"{missing} of {len(scans)} scans have no pose within 1 ms (first at t={first})",
+            file=str(poses_file),
+            hint="the poses must be the same run as the log, stamped like its scans",
+        )
+    return [
+        dataclasses.replace(s, odometry=Pose2D(*(float(v) for v in trajectory.poses[i])))
+        for s, i in zip(scans, index, strict=True)
+    ]
 
 
 def _grid_info(grid: Any) -> dict[str, Any]:
