@@ -17,6 +17,7 @@ __all__ = [
     "EXIT_CHECK_FAILED",
     "EXIT_OK",
     "EXIT_USER_ERROR",
+    "FORMAT_META_KEY",
     "LazyGroup",
     "emit_json",
     "err_console",
@@ -41,14 +42,28 @@ def err_console() -> Console:
     return Console(file=sys.stderr, highlight=False, soft_wrap=True)
 
 
+#: Key in ``click.Context.meta`` (shared by a whole command chain) of the chosen format.
+FORMAT_META_KEY = "smartloc.format"
+
+
+def _remember_format(ctx: click.Context, _param: click.Parameter, value: str) -> str:
+    ctx.meta[FORMAT_META_KEY] = value
+    return value
+
+
 def format_option(func: F) -> F:
-    """Add ``--format text|json`` (stored as ``fmt``)."""
+    """Add ``--format text|json`` (stored as ``fmt``).
+
+    The choice is also kept in the context's ``meta``, so a user error raised anywhere in the
+    command is reported as JSON when JSON was asked for.
+    """
     return click.option(
         "--format",
         "fmt",
         type=click.Choice(["text", "json"]),
         default="text",
         show_default=True,
+        callback=_remember_format,
         help="Output for people (text) or machines (json).",
     )(func)
 
@@ -71,9 +86,9 @@ def _json_default(obj: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
 
 
-def report_user_error(exc: UserError) -> None:
-    """Print a user error without a traceback (as JSON when ``--format json`` was asked)."""
-    if "--format" in sys.argv and "json" in sys.argv:
+def report_user_error(exc: UserError, *, as_json: bool = False) -> None:
+    """Print a user error without a traceback (as JSON on standard output when asked)."""
+    if as_json:
         payload: dict[str, Any] = {"error": str(exc).splitlines()[0]}
         if isinstance(exc, InputFileError):
             payload["diagnostics"] = [d.to_dict() for d in exc.diagnostics]
@@ -118,7 +133,7 @@ class LazyGroup(click.Group):
         try:
             return super().invoke(ctx)
         except UserError as exc:
-            report_user_error(exc)
+            report_user_error(exc, as_json=ctx.meta.get(FORMAT_META_KEY) == "json")
             ctx.exit(EXIT_USER_ERROR)
         except SmartlocError as exc:
             err_console().print(f"[bold red]error:[/] {exc}", markup=True)
