@@ -22,13 +22,14 @@ import click
 import numpy as np
 
 from smartloc.bench._timing import measure, result_envelope
-from smartloc.cli._common import emit_json, format_option, out_console
+from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
 
 __all__ = ["command", "run_benchmark"]
 
 TARGET_MAPPING_S = 30.0
 TARGET_HIMM_MS = 1.0
+TARGET_SHORT_RELATIONS_M = 0.05
 
 _DATA = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "laser"
 
@@ -133,7 +134,28 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
     odometry = Trajectory(stamps, np.array([s.odometry for s in log.scans], dtype=np.float64))
     registered = Trajectory(*builder.trajectory())
     himm = _himm_update(repeat)
+    accuracy = _accuracy(registered, relations)
+    himm_median = max(v["median_us"] for v in himm.values()) / 1e3
+    short_mean = accuracy["under_60_s"]["translation_m"]["mean"]
+    bars = {
+        "mapping_cpu_s": {
+            "measured": cpu_seconds,
+            "bar": TARGET_MAPPING_S,
+            "ok": cpu_seconds <= TARGET_MAPPING_S,
+        },
+        "himm_update_ms": {
+            "measured": himm_median,
+            "bar": TARGET_HIMM_MS,
+            "ok": himm_median <= TARGET_HIMM_MS,
+        },
+        "short_relations_m": {
+            "measured": short_mean,
+            "bar": TARGET_SHORT_RELATIONS_M,
+            "ok": short_mean <= TARGET_SHORT_RELATIONS_M,
+        },
+    }
     return {
+        "bars": bars,
         "mapping": {
             "scans": len(log.scans),
             "seconds": seconds,
@@ -147,7 +169,7 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
         "himm_update_361_beams_us": himm,
         "himm_meets_target": all(v["median_us"] <= TARGET_HIMM_MS * 1e3 for v in himm.values()),
         "relations": {
-            "registered": _accuracy(registered, relations),
+            "registered": accuracy,
             "raw_odometry": _accuracy(odometry, relations),
             "gmapping": _accuracy(read_tum(files["gmapping"]), relations),
         },
@@ -167,8 +189,12 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
 @click.option("--repeat", type=click.IntRange(min=1), default=50, show_default=True)
 @click.option("--features", is_flag=True, help="Add Hough feature matching (ASF).")
 @format_option
-def command(data_dir: Path, repeat: int, features: bool, fmt: str) -> None:
-    """Map the 910 Intel scans with registration; time it, time HIMM, evaluate accuracy.
+@click.pass_context
+def command(ctx: click.Context, data_dir: Path, repeat: int, features: bool, fmt: str) -> None:
+    """Map the Intel log; time it and HIMM, evaluate accuracy and the CMU Wean overlay.
+
+    Exit 1 when a bar fails: 910 scans in at most 30 CPU seconds, one HIMM update of a
+    361-beam scan at most 1 ms (median), at most 0.05 m mean error on the relations under 60 s.
 
     \b
     Example:
@@ -180,12 +206,16 @@ def command(data_dir: Path, repeat: int, features: bool, fmt: str) -> None:
         results,
         params={"repeat": repeat, "features": features, "data": str(data_dir)},
         notes=[
-            f"targets: 910 scans in <= {TARGET_MAPPING_S} s, one HIMM update of a 361-beam"
-            f" scan <= {TARGET_HIMM_MS} ms, one core"
+            f"targets: 910 scans in <= {TARGET_MAPPING_S} CPU s (one core), one HIMM update"
+            f" of a 361-beam scan <= {TARGET_HIMM_MS} ms, <= {TARGET_SHORT_RELATIONS_M} m on"
+            " the relations under 60 s"
         ],
     )
+    failed = not all(bar["ok"] for bar in results["bars"].values())
     if fmt == "json":
         emit_json(envelope)
+        if failed:
+            ctx.exit(EXIT_CHECK_FAILED)
         return
     m = results["mapping"]
     console = out_console()
@@ -208,3 +238,8 @@ def command(data_dir: Path, repeat: int, features: bool, fmt: str) -> None:
             f"CMU Wean {w['log']} {name}: {w[name]['fraction_within']:.1%} of map-occupied cells"
             f" within {w[name]['tolerance_m'] * 100:.0f} cm of a wean.dat wall"
         )
+    for name, bar in results["bars"].items():
+        mark = "[green]ok[/]" if bar["ok"] else "[red]FAIL[/]"
+        console.print(f"bar {name}: {bar['measured']:.3f} <= {bar['bar']:g} {mark}", markup=True)
+    if failed:
+        ctx.exit(EXIT_CHECK_FAILED)
