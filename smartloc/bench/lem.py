@@ -236,6 +236,49 @@ def _bar_run(trials: int, seed: int) -> dict[str, Any]:
     }
 
 
+def _filter_run(trials: int, updates: int, seed: int) -> dict[str, Any]:
+    """The ``lem`` localizer over ``updates`` consecutive 2 s windows (Bayes filter, Eq. 5–8).
+
+    Success after update ``u``: the localizer's most probable subdivision is the one holding
+    the robot at the end of the run (the robot drives 0.4 m per window, so it rarely changes
+    subdivision).
+    """
+    from smartloc.io.records import LaserScan
+    from smartloc.se2 import Pose2D, between
+    from smartloc.sim.world import load_world
+    from smartloc.sources import Frame
+    from smartloc_lem.localizer import LemLocalizer, LemLocalizerOptions
+
+    world = load_world("office_floor")
+    lemset = lemset_for_world(world, seed)
+    base = TrialOptions()
+    opts = TrialOptions(window_s=base.window_s * updates)
+    drawn = make_trials(world, trials, np.random.default_rng(seed + 2), opts)
+    per_window = round(base.window_s * 24)
+    no_scan = LaserScan(timestamp=0.0, ranges=np.zeros(0), angle_min=0.0,
+                        angle_increment=0.0, max_range=1.0)  # fmt: skip
+    hits = np.zeros(updates)
+    for tr in drawn:
+        loc = LemLocalizer(LemLocalizerOptions(lemset="(in memory)"), lemset)
+        prev = tr.readings[0][1]
+        done = 0
+        for k, (ranges, odom) in enumerate(tr.readings):
+            frame = Frame(time=k / 24.0, odometry=Pose2D.from_array(odom), sonar=ranges)
+            loc.predict(Pose2D.from_array(between(prev, odom)), frame)
+            prev = odom
+            if (k + 1) % per_window == 0 and done < updates:
+                loc.update(no_scan, None)
+                hits[done] += float(loc.subdivision() == lemset.ids[tr.truth])
+                done += 1
+    return {
+        "world": world.name,
+        "trials": len(drawn),
+        "updates": updates,
+        "window_s": base.window_s,
+        "top1_by_update": [round(float(h) / len(drawn), 4) for h in hits],
+    }
+
+
 def plot_sweeps(sweeps: list[dict[str, Any]], path: str) -> None:
     """Success rate against measurement count, LEM and ICP per world (like the paper's Fig. 10)."""
     import matplotlib
@@ -267,6 +310,8 @@ def run_lem_bench(
     bar_trials: int,
     readings: tuple[int, ...],
     seed: int,
+    filter_trials: int = 0,
+    filter_updates: int = 5,
 ) -> dict[str, Any]:
     """The bar run (office_floor, full ring over the window) and the LEM/ICP sweeps.
 
@@ -276,6 +321,8 @@ def run_lem_bench(
         bar_trials: Trials of the 90 % bar run.
         readings: Ring readings per window in the sweep.
         seed: Seeds the LEM sets and the trials.
+        filter_trials: Trials of the multi-window filter run (0: skip it).
+        filter_updates: Consecutive 2 s windows per filter trial.
 
     Returns:
         The JSON-ready result.
@@ -284,15 +331,18 @@ def run_lem_bench(
 
     bar = _bar_run(bar_trials, seed)
     sweeps = [_sweep(w, trials, readings, seed) for w in worlds]
+    filt = _filter_run(filter_trials, filter_updates, seed) if filter_trials > 0 else None
     return result_envelope(
         "lem",
-        {"bar": bar, "sweeps": sweeps},
+        {"bar": bar, "sweeps": sweeps, "filter": filt},
         params={
             "worlds": list(worlds),
             "trials": trials,
             "bar_trials": bar_trials,
             "readings": list(readings),
             "seed": seed,
+            "filter_trials": filter_trials,
+            "filter_updates": filter_updates,
         },
         notes=[
             "success = the true subdivision is the most probable one of a single LEM step "
@@ -312,6 +362,10 @@ def run_lem_bench(
               help="Trials of the office_floor 90 % bar run.")  # fmt: skip
 @click.option("--readings", default=",".join(map(str, DEFAULT_READINGS)), show_default=True,
               help="Comma-separated ring readings per window (16 measurements each).")  # fmt: skip
+@click.option("--filter-trials", type=click.IntRange(min=0), default=100, show_default=True,
+              help="Trials of the multi-window lem localizer run (0: skip).")  # fmt: skip
+@click.option("--filter-updates", type=click.IntRange(min=1), default=5, show_default=True,
+              help="Consecutive 2 s windows (Bayes updates) per filter trial.")  # fmt: skip
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
               help="Write the success-rate plot (PNG) here.")  # fmt: skip
 @click.option("--seed", type=int, default=0, show_default=True)
@@ -323,6 +377,8 @@ def command(
     trials: int,
     bar_trials: int,
     readings: str,
+    filter_trials: int,
+    filter_updates: int,
     plot_path: str | None,
     seed: int,
     fmt: str,
@@ -340,7 +396,7 @@ def command(
         raise click.BadParameter(f"--readings must be integers, got {readings!r}") from exc
     if not counts or min(counts) < 1:
         raise click.BadParameter("--readings needs positive integers, e.g. 1,4,16,48")
-    result = run_lem_bench(worlds, trials, bar_trials, counts, seed)
+    result = run_lem_bench(worlds, trials, bar_trials, counts, seed, filter_trials, filter_updates)
     r = result["results"]
     if plot_path:
         plot_sweeps(r["sweeps"], plot_path)
@@ -371,5 +427,12 @@ def command(
                     f"{row['icp_cpu_ms_per_trial']:.1f}",
                 )
         console.print(table)
+        if r["filter"] is not None:
+            f = r["filter"]
+            curve = ", ".join(f"{x:.0%}" for x in f["top1_by_update"])
+            console.print(
+                f"lem localizer over {f['updates']} windows of {f['window_s']} s "
+                f"({f['trials']} trials): top-1 after each update {curve}"
+            )
     if not (r["bar"]["bar_top1"]["ok"] and r["bar"]["bar_step_ms"]["ok"]):
         ctx.exit(EXIT_CHECK_FAILED)

@@ -13,7 +13,8 @@ def test_bench_lem_json_is_complete_and_reports_the_bars(tmp_path: Path) -> None
     res = CliRunner().invoke(
         main,
         ["bench", "lem", "--world", "corridor", "--trials", "2", "--bar-trials", "3",
-         "--readings", "1,4", "--plot", str(plot), "--format", "json"],
+         "--readings", "1,4", "--filter-trials", "2", "--filter-updates", "2",
+         "--plot", str(plot), "--format", "json"],
     )  # fmt: skip
     assert res.exit_code in (0, 1), res.output
     data = json.loads(res.stdout)
@@ -27,6 +28,9 @@ def test_bench_lem_json_is_complete_and_reports_the_bars(tmp_path: Path) -> None
     for row in sweep["sweep"]:
         assert 0.0 <= row["lem_success"] <= 1.0 and 0.0 <= row["icp_success"] <= 1.0
     assert plot.stat().st_size > 1000
+    filt = r["filter"]
+    assert filt["trials"] == 2 and len(filt["top1_by_update"]) == 2
+    assert all(0.0 <= x <= 1.0 for x in filt["top1_by_update"])
 
 
 def test_bench_lem_rejects_bad_readings() -> None:
