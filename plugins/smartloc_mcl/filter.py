@@ -79,7 +79,11 @@ class MonteCarloLocalizer:
         self.raycaster = make_raycaster(
             grid,
             options.raycast_method,
-            RayCastOptions(max_memory_mb=options.raycast_memory_mb),
+            RayCastOptions(
+                max_memory_mb=options.raycast_memory_mb,
+                theta_bins=options.raycast_theta_bins,
+                lut_max_range=options.raycast_lut_max_range,
+            ),
         )
         self.field: LikelihoodField | None = None
         self._log_table: npt.NDArray[np.float32] | None = None

@@ -142,6 +142,16 @@ class MclOptions(BaseModel):
     raycast_memory_mb: float = Field(
         512.0, gt=0, description="Memory budget of a ray-casting lookup table, MiB."
     )
+    raycast_theta_bins: int | None = Field(
+        None,
+        ge=8,
+        le=8192,
+        description="Lookup table headings per turn (None: the most that fit the budget); "
+        "fewer build faster (90 bins: about 9 s on the 5 cm Intel map, 720: minutes) [G].",
+    )
+    raycast_lut_max_range: float | None = Field(
+        None, gt=0, description="Longest range the lookup table stores, metres (None: any)."
+    )
     initial_pose: tuple[float, float, float] | None = Field(
         None, description="Start tracking at this pose (x m, y m, theta rad) instead of globally."
     )

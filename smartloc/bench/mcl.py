@@ -47,7 +47,13 @@ def _intel() -> tuple[Any, list[Any], Any]:
 
 
 def run_mcl_bench(
-    sizes: list[tuple[int, int]], models: list[str], *, scans: int, seed: int
+    sizes: list[tuple[int, int]],
+    models: list[str],
+    *,
+    scans: int,
+    seed: int,
+    raycast_method: str = "edt",
+    theta_bins: int | None = None,
 ) -> dict[str, Any]:
     """Time full updates for every (particles, beams) size and sensor model.
 
@@ -56,6 +62,8 @@ def run_mcl_bench(
         models: Sensor models (``likelihood_field``, ``risf``, ``risf_asf``).
         scans: Timed updates per case (consecutive scans of the log).
         seed: Seed of the filter's generator.
+        raycast_method: Ray caster of the RISF models (``edt`` or ``lut``).
+        theta_bins: Lookup-table headings per turn (``lut`` only; None: the budget's most).
 
     Returns:
         The results: one row per case with the per-update statistics in milliseconds.
@@ -76,11 +84,15 @@ def run_mcl_bench(
                 beams=beams,
                 resample_threshold=1.0,
                 initial_pose=tuple(first.truth),
-                raycast_method="edt",
+                raycast_method="edt" if model == "likelihood_field" else raycast_method,
+                raycast_theta_bins=theta_bins,
+                raycast_lut_max_range=30.0 if raycast_method == "lut" else None,
             )
+            t_build = time.perf_counter()
             mcl = MonteCarloLocalizer(
                 options, SetupContext(rng=np.random.default_rng(seed), world_map=grid)
             )
+            build_s = time.perf_counter() - t_build
             samples: list[float] = []
             prev = frames[0].odometry
             for k, frame in enumerate(frames[: scans + 1]):
@@ -98,6 +110,8 @@ def run_mcl_bench(
             rows.append(
                 {
                     "sensor_model": model,
+                    "raycast_method": options.raycast_method,
+                    "setup_s": round(build_s, 3),
                     "particles": n,
                     "beams": beams,
                     "median_ms": round(median_ms, 3),
@@ -130,11 +144,25 @@ def run_mcl_bench(
     show_default=True,
     help="Sensor models to time (repeatable).",
 )
+@click.option(
+    "--raycast-method",
+    type=click.Choice(["edt", "lut"]),
+    default="edt",
+    show_default=True,
+    help="Ray caster of the RISF models (lut: a table built at set-up, timed as setup_s).",
+)
+@click.option("--theta-bins", type=click.IntRange(min=8, max=8192), help="lut headings/turn.")
 @click.option("--scans", type=click.IntRange(min=5), default=60, show_default=True)
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @format_option
 def command(
-    sizes: tuple[str, ...], models: tuple[str, ...], scans: int, seed: int, fmt: str
+    sizes: tuple[str, ...],
+    models: tuple[str, ...],
+    raycast_method: str,
+    theta_bins: int | None,
+    scans: int,
+    seed: int,
+    fmt: str,
 ) -> None:
     """Time one full MCL update (predict + weight + resample) on the Intel log, one core.
 
@@ -144,6 +172,7 @@ def command(
     Example:
       smartloc bench mcl --format json > mcl.json
       smartloc bench mcl --size 5000x90 --model likelihood_field
+      smartloc bench mcl --model risf --raycast-method lut --theta-bins 180
     """
     parsed: list[tuple[int, int]] = []
     for s in sizes:
@@ -156,11 +185,25 @@ def command(
         if n < 10 or b < 4:
             raise click.BadParameter(f"{s}: at least 10 particles and 4 beams", param_hint="--size")
         parsed.append((n, b))
-    results = run_mcl_bench(parsed, list(models), scans=scans, seed=seed)
+    results = run_mcl_bench(
+        parsed,
+        list(models),
+        scans=scans,
+        seed=seed,
+        raycast_method=raycast_method,
+        theta_bins=theta_bins,
+    )
     envelope = result_envelope(
         "mcl",
         results,
-        params={"sizes": list(sizes), "models": list(models), "scans": scans, "seed": seed},
+        params={
+            "sizes": list(sizes),
+            "models": list(models),
+            "raycast_method": raycast_method,
+            "theta_bins": theta_bins,
+            "scans": scans,
+            "seed": seed,
+        },
         notes=[
             "full update = predict + weight + resample (forced) + reliability at the estimate",
             "bars apply to the likelihood field (the default sensor model)",
