@@ -137,6 +137,11 @@ class MonteCarloLocalizer:
         out[:, 2] = wrap_angle(out[:, 2])
         return out
 
+    def _max_range(self, scan: LaserScan) -> float:
+        """Range at which a beam counts as no return (the sensor's, or a shorter table cap)."""
+        cap = self.options.raycast_lut_max_range
+        return float(scan.max_range) if cap is None else min(float(scan.max_range), cap)
+
     def _laser_offset_for(self, scan: LaserScan) -> FloatArray:
         own = np.asarray(scan.laser_offset, dtype=np.float64)
         return own if np.any(own != 0.0) else self.laser_offset
@@ -158,7 +163,7 @@ class MonteCarloLocalizer:
         idx = beam_subset(scan.n_beams, o.beams)
         z = np.asarray(scan.ranges[idx], dtype=np.float64)
         angles = scan.angles[idx]
-        max_range = float(scan.max_range)
+        max_range = self._max_range(scan)
         offset = self._laser_offset_for(scan)
         laser_poses = compose(self.particles, offset)
         polygonal = False
@@ -295,7 +300,7 @@ class MonteCarloLocalizer:
         top = np.argpartition(-log_w, k - 1)[:k]
         full = beam_subset(scan.n_beams, 181)
         angles = scan.angles[full]
-        zhat = self.raycaster.ranges(laser_poses[top], angles, float(scan.max_range))
+        zhat = self.raycaster.ranges(laser_poses[top], angles, self._max_range(scan))
         sigma = math.radians(o.asf_sigma_deg)
         asf = np.empty(k)
         for i in range(k):
@@ -306,7 +311,7 @@ class MonteCarloLocalizer:
                 angle_increment=float(scan.angle_increment * (full[1] - full[0]))
                 if len(full) > 1
                 else scan.angle_increment,
-                max_range=scan.max_range,
+                max_range=self._max_range(scan),
             )
             asf[i] = angle_similarity(lines, detect_lines(simulated, self._hough).lines, sigma)
         out = np.full(len(laser_poses), math.log(max(ASF_FLOOR, float(asf.min()))))
@@ -452,10 +457,11 @@ class MonteCarloLocalizer:
         idx = beam_subset(scan.n_beams, self.options.beams)
         z = np.asarray(scan.ranges[idx], dtype=np.float64)
         laser = compose(np.asarray(pose, dtype=np.float64), self._laser_offset_for(scan))
-        zhat = self.raycaster.ranges(laser[None, :], scan.angles[idx], float(scan.max_range))[0]
+        max_range = self._max_range(scan)
+        zhat = self.raycaster.ranges(laser[None, :], scan.angles[idx], max_range)[0]
         return agreement_ratio(
             z,
             np.asarray(zhat, dtype=np.float64),
-            float(scan.max_range),
+            max_range,
             self.options.reliability_tolerance,
         )

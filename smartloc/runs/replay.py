@@ -339,8 +339,9 @@ def replay(
         initial = tuple(float(v) for v in frames[0].truth)  # type: ignore[assignment]
     mode = "tracking" if initial is not None else "global"
     loaded = _start_pose(loaded, initial)
-    directory = RunDirectory(out, overwrite=overwrite) if out is not None else None
     runtime = Runtime(loaded, registry, world_map=grid, seed=options.seed)
+    # created once everything could be set up, so a bad input leaves no half run behind
+    directory = RunDirectory(out, overwrite=overwrite) if out is not None else None
     primary = next(p for p in runtime.localizers if p.name == loaded.primary)
     snapshots: list[ParticleSnapshot] = []
     previous_source: list[str] = []
