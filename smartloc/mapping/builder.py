@@ -56,6 +56,13 @@ class MapBuilderOptions(BaseModel):
     reference_radius: float = Field(
         20.0, gt=0, description="Local reference: accepted scans' cells within this, metres [G]."
     )
+    accept_unmapped: bool = Field(
+        True,
+        description="Accept a scan at its prediction when fewer than the registration's "
+        "min_beams beams meet the reference map: there is nothing to register against yet "
+        "(a new region, or an original-HIMM map whose cells have not reached the occupied "
+        "value); False discards it [G].",
+    )
     max_correction_xy: float | None = Field(
         0.25,
         gt=0,
@@ -202,9 +209,14 @@ class MapBuilder:
                 line_extractor=self.simulated_lines if use_features else None,
             )
             iterations, certainty = result.iterations, result.certainty
+            unmapped = result.beams_compared < self.options.registration.min_beams
             ok = result.accepted and self._plausible(np.asarray(result.pose) - predicted)
+            if unmapped and self.options.accept_unmapped:
+                ok, result_pose = True, predicted
+            else:
+                result_pose = np.asarray(result.pose)
             event = "Registered" if ok else "RegistrationFailed"
-            pose = np.asarray(result.pose) if ok else predicted
+            pose = result_pose if ok else predicted
         else:
             event = "Registered"
         events.append(event)

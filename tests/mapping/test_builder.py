@@ -7,6 +7,7 @@ from smartloc.io import Trajectory, read_log
 from smartloc.io.records import LaserScan
 from smartloc.mapping import MapBuilder, MapBuilderOptions
 from smartloc.maps.grid import OccupancyGrid
+from smartloc.maps.himm import HimmOptions
 from smartloc.maps.raycast import make_raycaster
 from smartloc.se2 import Pose2D
 from tests.conftest import shared_file
@@ -140,3 +141,18 @@ def test_a_correction_beyond_the_limit_is_discarded_and_the_limit_grows_with_dis
     assert outcomes[3].pose[1] == pytest.approx(2.0, abs=0.03)
     free = MapBuilder(MapBuilderOptions(max_correction_xy=None)).add_all(scans)
     assert all(o.accepted for o in free)
+
+
+def test_a_scan_with_nothing_to_register_against_is_placed_at_its_prediction():
+    grid = _corridor()
+    n = 6
+    truth = np.column_stack([np.linspace(1.0, 2.0, n), np.full(n, 2.0), np.zeros(n)])
+    scans = _scans(grid, truth, truth)
+    # a cell needs over 50 in CV to be occupied: after one scan (+3 per beam hitting it) the
+    # reference map is empty, as with an original-HIMM map early on
+    himm = HimmOptions(occupied_above=50)
+    strict = MapBuilder(MapBuilderOptions(himm=himm, accept_unmapped=False)).add_all(scans)
+    assert not any(o.accepted for o in strict[1:])
+    placed = MapBuilder(MapBuilderOptions(himm=himm)).add_all(scans)
+    assert all(o.accepted for o in placed)
+    assert placed[1].pose == pytest.approx(placed[1].predicted)
