@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from smartloc.runs.summary import error_series, summarize_cycles
 
@@ -54,3 +56,53 @@ def test_never_converged_and_no_truth_give_nulls() -> None:
     assert s["wrong_absolute_poses"] is None
     assert s["position_error_m"] is None
     assert s["has_truth"] is False
+
+
+_SOURCES = ("localizer", "odometry", "none")
+
+
+@given(
+    st.lists(
+        st.tuples(
+            st.sampled_from(_SOURCES),
+            st.floats(-50, 50),
+            st.floats(-50, 50),
+            st.booleans(),
+        ),
+        min_size=1,
+        max_size=40,
+    )
+)
+def test_summary_invariants(rows: list[tuple[str, float, float, bool]]) -> None:
+    cycles = [
+        _cycle(
+            i,
+            source,
+            None if source == "none" else [dx, dy, 0.0],
+            [0.0, 0.0, 0.0] if known else None,
+        )
+        for i, (source, dx, dy, known) in enumerate(rows)
+    ]
+    s = summarize_cycles(cycles)
+    assert sum(s["pose_source_share"].values()) == pytest.approx(1.0)
+    absolute = [c for c in cycles if c["pose_source"] == "localizer"]
+    assert s["absolute_poses"] == len(absolute)
+    if s["has_truth"]:
+        expected = sum(
+            1
+            for c in absolute
+            if c["inputs"]["truth"] is not None and math.hypot(*c["pose"][:2]) > 0.5
+        )
+        assert s["wrong_absolute_poses"] == expected
+    else:
+        assert s["wrong_absolute_poses"] is None
+    if absolute:
+        assert cycles[s["converged_after_scans"] - 1]["pose_source"] == "localizer"
+        assert all(
+            c["pose_source"] != "localizer" for c in cycles[: s["converged_after_scans"] - 1]
+        )
+    else:
+        assert s["converged_after_scans"] is None
+    if s["position_error_m"] is not None:
+        e = s["position_error_m"]
+        assert 0 <= e["median"] <= e["p95"] <= e["max"]
