@@ -13,6 +13,12 @@ The search maximises RISF (:func:`smartloc.similarity.risf`), times ASF
 (:func:`smartloc.similarity.angle_similarity`) when line features are given (the Hough gate
 said the surroundings are polygonal); the acceptance test compares RISF alone with the
 threshold [G: τ_reg is on the RISF scale].
+
+Additions [G], each an option: when the search from the prediction stays below the threshold
+it is repeated from the prediction turned by each of ``retry_turns_deg`` (raw odometry heading
+is poor) and the most certain result is kept; ``similarity="endpoint"`` scores a candidate by
+the distances of the beam endpoints to the reference's occupied cells instead of ray casting;
+``prior_sigma_xy`` weights candidates by a Gaussian odometry prior.
 """
 
 from __future__ import annotations
@@ -131,11 +137,12 @@ class RegistrationResult:
 
     Attributes:
         pose: The registered robot pose ``x*`` (map frame).
-        certainty: RISF at ``x*``, in [0, 1] (the acceptance test; ASF only steers the search).
-        iterations: Rounds of 27 candidates evaluated.
+        certainty: The similarity (RISF, or the endpoint score) at ``x*``, in [0, 1] (the
+            acceptance test; ASF and the prior only steer the search).
+        iterations: Rounds of 27 candidates evaluated (over all restarts).
         accepted: ``certainty >= threshold``.
         feature_matching: Whether ASF was part of the certainty.
-        beams_compared: Beams that entered RISF at ``x*``.
+        beams_compared: Beams that entered the similarity at ``x*``.
     """
 
     pose: tuple[float, float, float]
