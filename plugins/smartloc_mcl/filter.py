@@ -30,10 +30,10 @@ from smartloc.maps.grid import OccupancyGrid
 from smartloc.maps.likelihood import LikelihoodField, likelihood_field
 from smartloc.maps.raycast import RayCastOptions, make_raycaster
 from smartloc.se2 import Pose2D, compose, wrap_angle
-from smartloc.similarity import ASF_FLOOR, agreement_ratio, angle_similarity, risf
+from smartloc.similarity import ASF_FLOOR, agreement_ratio, angle_similarity
 from smartloc.sources import Frame
 from smartloc_hough_gate.hough import HoughOptions, detect_lines
-from smartloc_mcl.kernels import endpoint_log_table, endpoint_log_weights
+from smartloc_mcl.kernels import endpoint_log_table, endpoint_log_weights, risf_kernel
 from smartloc_mcl.motion import sample_odometry_motion
 from smartloc_mcl.options import MclOptions
 from smartloc_mcl.resample import (
@@ -177,13 +177,13 @@ class MonteCarloLocalizer:
             zhat = None
         else:
             zhat = self.raycaster.ranges(laser_poses, angles, max_range)
-            sim, count = risf(
-                z,
-                zhat,
+            sim, count = risf_kernel(
+                np.ascontiguousarray(z),
+                np.ascontiguousarray(zhat),
                 max_range,
-                sigma0=o.risf.sigma0,
-                sigma_per_metre=o.risf.sigma_per_metre,
-                skip_max_range=o.skip_max_range,
+                o.risf.sigma0,
+                o.risf.sigma_per_metre,
+                o.skip_max_range,
             )
             if self.mode == "global":
                 exponent: float | FloatArray = o.risf.global_exponent

@@ -7,7 +7,8 @@ log-likelihood of that cell. The table (:func:`endpoint_log_table`) holds
 the nearest obstacle, exactly what :meth:`smartloc.maps.likelihood.LikelihoodField.likelihood_at`
 computes, so the kernel gives the same numbers as
 :meth:`~smartloc.maps.likelihood.LikelihoodField.log_likelihood` (to float32 rounding) without
-allocating ``(N, B)`` temporaries.
+allocating ``(N, B)`` temporaries. :func:`risf_kernel` computes the paper's RISF from the
+expected ranges the same way, in one pass without temporaries.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from numba import njit
 
 from smartloc.maps.likelihood import LikelihoodField
 
-__all__ = ["endpoint_log_table", "endpoint_log_weights"]
+__all__ = ["endpoint_log_table", "endpoint_log_weights", "risf_kernel"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -90,3 +91,73 @@ def endpoint_log_weights(
             acc += outside
         out[i] = acc
     return out
+
+
+def risf_kernel(
+    z: FloatArray,
+    zhat: npt.NDArray[np.floating],
+    max_range: float,
+    sigma0: float,
+    sigma_per_metre: float,
+    skip_max_range: bool,
+) -> tuple[FloatArray, FloatArray]:
+    """RISF of every pose in one pass: the numbers of :func:`smartloc.similarity.risf`.
+
+    Args:
+        z: ``(B,)`` measured ranges, metres (NaN for invalid readings).
+        zhat: ``(N, B)`` expected ranges, metres (finite).
+        max_range: The sensor's maximum range, metres.
+        sigma0: Base tolerance, metres.
+        sigma_per_metre: Tolerance growth with the expected range.
+        skip_max_range: Leave out beams at max range in both.
+
+    Returns:
+        ``(N,)`` RISF in [0, 1] and ``(N,)`` the number of beams compared.
+    """
+    zz = np.asarray(z, dtype=np.float64)
+    usable = np.isfinite(zz) & (zz > 0.0)
+    # NaNs are resolved here, so the compiled loop may use fast math
+    zc = np.where(usable, np.minimum(np.where(usable, zz, 0.0), max_range), 0.0)
+    at_max = usable & (zz >= max_range)
+    sim, count = _risf_loop(
+        np.ascontiguousarray(zc),
+        usable.astype(np.uint8),
+        at_max.astype(np.uint8),
+        np.ascontiguousarray(zhat),
+        max_range,
+        sigma0,
+        sigma_per_metre,
+        skip_max_range,
+    )
+    return np.asarray(sim, dtype=np.float64), np.asarray(count, dtype=np.float64)
+
+
+@njit(cache=True, nogil=True, fastmath=True)
+def _risf_loop(
+    zc: FloatArray,
+    usable: npt.NDArray[np.uint8],
+    at_max: npt.NDArray[np.uint8],
+    zhat: npt.NDArray[np.floating],
+    max_range: float,
+    sigma0: float,
+    sigma_per_metre: float,
+    skip_max_range: bool,
+) -> tuple[FloatArray, FloatArray]:  # pragma: no cover - compiled; tested against risf()
+    n, b = zhat.shape
+    sim = np.zeros(n)
+    count = np.zeros(n)
+    for i in range(n):
+        total = 0.0
+        used = 0.0
+        for k in range(b):
+            if usable[k] == 0:
+                continue
+            e = zhat[i, k]
+            if skip_max_range and at_max[k] == 1 and e >= max_range:
+                continue
+            d = (zc[k] - e) / (sigma0 + sigma_per_metre * e)
+            total += math.exp(-0.5 * d * d)
+            used += 1.0
+        count[i] = used
+        sim[i] = total / used if used > 0.0 else 0.0
+    return sim, count

@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smartloc.errors import PluginError
 from smartloc.hookspecs import Localizer, SetupContext
@@ -195,3 +197,29 @@ def test_refinement_moves_an_offset_estimate_back_to_the_true_pose():
     unrefined.update(_scan(grid, truth, np.random.default_rng(5)), grid)
     raw = unrefined.estimate().pose
     assert math.hypot(raw.x - truth[0], raw.y - truth[1]) > 0.1
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.integers(1, 6),
+    st.integers(1, 12),
+    st.booleans(),
+    st.integers(0, 2**32 - 1),
+)
+def test_risf_kernel_equals_the_shared_risf(n, b, skip, seed):
+    from smartloc.similarity import risf
+    from smartloc_mcl.kernels import risf_kernel
+
+    rng = np.random.default_rng(seed)
+    max_range = 8.0
+    z = rng.uniform(0.0, 9.0, b)
+    z[rng.random(b) < 0.2] = np.nan
+    z[rng.random(b) < 0.2] = max_range
+    zhat = rng.uniform(0.0, 9.0, (n, b))
+    zhat[rng.random((n, b)) < 0.3] = max_range
+    want_sim, want_count = risf(
+        z, zhat, max_range, sigma0=0.03, sigma_per_metre=0.05, skip_max_range=skip
+    )
+    sim, count = risf_kernel(z, zhat, max_range, 0.03, 0.05, skip)
+    np.testing.assert_allclose(sim, want_sim, rtol=1e-9, atol=1e-12)
+    np.testing.assert_array_equal(count, want_count)
