@@ -30,9 +30,10 @@ def _moved(grid: OccupancyGrid, pose: np.ndarray, res: float) -> OccupancyGrid:
     return OccupancyGrid.from_masks(occ, res, (float(lo[0]), float(lo[1]), 0.0))
 
 
-def test_a_moved_copy_of_the_map_is_laid_back_onto_it():
+@pytest.mark.parametrize("pose", [(12.0, 7.0, 37.0), (-5.0, 20.0, 203.5)])
+def test_a_moved_copy_of_the_map_is_laid_back_onto_it(pose):
     given = _floor()
-    pose = np.array([12.0, 7.0, math.radians(37.0)])
+    pose = np.array([pose[0], pose[1], math.radians(pose[2])])
     built = _moved(given, pose, 0.05)
     result = overlay_maps(built, given)
     assert result.fraction_within > 0.95
