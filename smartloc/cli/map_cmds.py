@@ -19,6 +19,7 @@ MAP_COMMANDS: dict[str, str] = {
     "convert": "smartloc.cli.map_cmds:convert",
     "from-log": "smartloc.cli.map_cmds:from_log",
     "build": "smartloc.cli.map_build:build",
+    "overlay": "smartloc.cli.map_overlay:overlay",
 }
 
 _RESOLUTION = click.option(

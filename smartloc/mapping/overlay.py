@@ -31,7 +31,7 @@ from scipy.spatial import cKDTree
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.se2 import Pose2D
 
-__all__ = ["OverlayOptions", "OverlayResult", "overlay_maps"]
+__all__ = ["OverlayOptions", "OverlayResult", "overlay_maps", "placed_cells", "render_overlay"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -174,6 +174,49 @@ def _refine(
             if steps[0] < 0.002:
                 break
     return theta, shift
+
+
+def placed_cells(built: OccupancyGrid, transform: Pose2D) -> FloatArray:
+    """Centres of the built map's occupied cells in the given map's frame, ``(K, 2)``."""
+    points = built.cell_to_world(np.argwhere(built.occupied))
+    placed = _rotate(points, transform.theta) + np.array([transform.x, transform.y])
+    return np.asarray(placed, dtype=np.float64)
+
+
+def render_overlay(
+    built: OccupancyGrid,
+    given: OccupancyGrid,
+    result: OverlayResult,
+    *,
+    colours: tuple[tuple[int, int, int], tuple[int, int, int]] = ((30, 160, 30), (220, 30, 30)),
+) -> npt.NDArray[np.uint8]:
+    """An RGB picture of the given map with the built map's occupied cells laid over it.
+
+    Args:
+        built: The built map.
+        given: The given map (the picture's grid).
+        result: The alignment from :func:`overlay_maps`.
+        colours: Colour of a built cell within the tolerance of a given wall, and of one that
+            is not.
+
+    Returns:
+        ``(H, W, 3)`` uint8, image row 0 at the top (the given map's top row).
+    """
+    from smartloc.maps.image_map import grid_to_image
+
+    grey = grid_to_image(given)
+    image = np.stack([grey] * 3, axis=-1)
+    placed = placed_cells(built, result.transform)
+    walls = given.cell_to_world(np.argwhere(given.occupied))
+    near, _ = cKDTree(walls).query(placed)
+    rc = given.world_to_cell(placed)
+    inside = given.contains_cell(rc)
+    for mask, colour in zip(
+        (near <= result.tolerance + 1e-9, near > result.tolerance + 1e-9), colours, strict=True
+    ):
+        keep = inside & mask
+        image[given.height - 1 - rc[keep, 0], rc[keep, 1]] = colour
+    return image
 
 
 def overlay_maps(
