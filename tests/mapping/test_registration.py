@@ -2,6 +2,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smartloc.io.records import LaserScan
 from smartloc.mapping.registration import (
@@ -113,3 +115,22 @@ def test_turned_restarts_recover_a_heading_error_the_single_search_misses():
     assert abs(retried.pose[2] - truth[2]) < math.radians(0.5)
     assert retried.certainty > single.certainty
     assert retried.iterations > single.iterations
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    dx=st.floats(-0.15, 0.15),
+    dy=st.floats(-0.15, 0.15),
+    dtheta_deg=st.floats(-3.0, 3.0),
+    similarity=st.sampled_from(["risf", "endpoint"]),
+)
+def test_any_small_odometry_error_is_removed(dx, dy, dtheta_deg, similarity):
+    grid = _room()
+    truth = np.array([4.0, 3.0, 0.4])
+    scan = _scan_at(grid, truth)
+    start = truth + np.array([dx, dy, math.radians(dtheta_deg)])
+    options = RegistrationOptions(similarity=similarity, beams=181)
+    result = register_scan(scan, start, grid, options)
+    assert result.accepted
+    assert math.hypot(result.pose[0] - truth[0], result.pose[1] - truth[1]) < 0.03
+    assert abs(result.pose[2] - truth[2]) < math.radians(1.0)
