@@ -114,7 +114,7 @@ def build(
     \b
     Examples:
       smartloc map build ../shared/data/laser/intel-910-raw.clf.gz --out runs/intel-map
-      smartloc map build ../shared/data/laser/intel-910-raw.clf.gz \
+      smartloc map build ../shared/data/laser/intel-910-raw.clf.gz \\
           --poses ../shared/data/laser/intel-910-gmapping.tum.gz --out runs/intel-gmapping
     """
     from rich.progress import Progress
