@@ -18,7 +18,7 @@ source:
 localizers:
   - plugin: mcl
     options:
-      global_samples: 5000           # ~20 per square metre of the hall's free space
+      global_samples: 8000           # ~25 per square metre of the hall's 323 m² free space
       tracking_samples: 300
       beams: 30
       sensor_model: likelihood_field
@@ -27,7 +27,7 @@ localizers:
       global_tempering: 0.2          # one scan cannot collapse the belief on a look-alike
       estimate: mean
       alpha_slow: 0.01               # augmented MCL: inject samples when the match
-      alpha_fast: 0.2                # drops (a kidnapping) [R, Thrun et al. 8.3.5]
+      alpha_fast: 0.3                # drops (a kidnapping) [R, Thrun et al. 8.3.5]
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:
@@ -36,7 +36,7 @@ monitors:
       v_threshold_mm2: 3.0e6         # 3 m²: the hall is small (the paper's 3e7 is 30 m²)
       reliability_min: 0.6
       corruption_mode: front         # people stand in front of the walls: count short beams
-      corruption_max: 0.6
+      corruption_max: 0.45           # skip the update as soon as the crowd corrupts it
       raycast_method: edt            # no lookup table to build at start-up
 behaviours:
   - plugin: motion
