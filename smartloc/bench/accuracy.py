@@ -9,7 +9,8 @@ primary localizer's sensor model changed between the models:
   beams, sigma_hit 0.1 m, the default motion noise, no tempering, no refinement), the scale
   the issue quotes;
 - ``likelihood_field``: the shipped config;
-- ``risf`` / ``risf_asf``: the paper's RISF and RISF x ASF weights on the same config.
+- ``risf`` / ``risf_asf``: the paper's RISF and RISF x ASF weights on the same config, ray
+  cast with a 90-heading lookup table.
 
 Cases: *Intel tracking* (the whole log, start at the first GMapping pose); *Intel global* (an
 unknown start at ``starts`` scans spread evenly over the log, 60 scans each); *Wean global*
@@ -37,6 +38,14 @@ __all__ = ["MODELS", "command", "run_accuracy_bench"]
 _ROOT = Path(__file__).resolve().parents[2]
 _DATA = _ROOT.parent / "shared" / "data" / "laser"
 
+#: The RISF models ray cast with a 90-heading lookup table capped at 30 m (built in about 5 s
+#: on the Intel map; docs/benchmarks.md).
+_LUT: dict[str, Any] = {
+    "raycast_method": "lut",
+    "raycast_theta_bins": 90,
+    "raycast_lut_max_range": 30.0,
+}
+
 #: Primary-localizer options of each compared model (merged into the log's config).
 MODELS: dict[str, dict[str, Any]] = {
     "plain": {
@@ -50,8 +59,8 @@ MODELS: dict[str, dict[str, Any]] = {
         "refine_steps": None,
     },
     "likelihood_field": {},
-    "risf": {"sensor_model": "risf"},
-    "risf_asf": {"sensor_model": "risf_asf"},
+    "risf": {"sensor_model": "risf", **_LUT},
+    "risf_asf": {"sensor_model": "risf_asf", **_LUT},
 }
 
 #: The shipped model, whose figures the bars judge.
@@ -222,7 +231,7 @@ def run_accuracy_bench(
     type=click.Choice(list(MODELS)),
     default=("plain", "likelihood_field"),
     show_default=True,
-    help="Models for the global cases (repeatable; RISF there takes hours with edt).",
+    help="Models for the global cases (repeatable).",
 )
 @click.option("--starts", type=click.IntRange(min=1), default=20, show_default=True)
 @click.option("--wean/--no-wean", default=True, show_default=True, help="CMU Wean case.")
