@@ -209,7 +209,8 @@ class _DistanceField:
         h, w = self.distance.shape
         u = uv[..., 0]
         v = uv[..., 1]
-        inside = (u >= 0) & (v >= 0) & (u <= w - 1) & (v <= h - 1)
+        # a cell's whole area is inside (the outer half of an edge cell takes its value)
+        inside = (u >= -0.5) & (v >= -0.5) & (u <= w - 0.5) & (v <= h - 0.5)
         i = np.clip(np.floor(u).astype(np.int64), 0, w - 2)
         j = np.clip(np.floor(v).astype(np.int64), 0, h - 2)
         fu = np.clip(u - i, 0.0, 1.0)
@@ -352,16 +353,25 @@ def register_scan(
         """Hill-climb the 27-candidate grid from ``start``: pose, certainty, beams, rounds."""
         centre, steps = start.copy(), steps0.copy()
         best_value, best_count, rounds = 0.0, 0.0, 0
+        kept: tuple[FloatArray, FloatArray, FloatArray] | None = None  # the centre's scores
         while rounds < o.max_iterations:
             rounds += 1
             candidates = centre[None, :] + CANDIDATE_OFFSETS * steps[None, :]
             candidates[:, 2] = wrap_angle(candidates[:, 2])
-            scores, values, counts = certainty(candidates)
+            if kept is None:
+                scores, values, counts = certainty(candidates)
+            else:
+                # the centre was scored in the previous round (as its centre or its best)
+                rest = certainty(candidates[1:])
+                joined = [np.concatenate([k, r]) for k, r in zip(kept, rest, strict=True)]
+                scores, values, counts = joined
             best = int(np.argmax(scores))
             best_value, best_count = float(values[best]), float(counts[best])
+            kept = (scores[best : best + 1], values[best : best + 1], counts[best : best + 1])
             if best != 0 and scores[best] > scores[0]:
                 centre = candidates[best]
             else:
+                kept = (scores[:1], values[:1], counts[:1])
                 steps = steps / 2.0
                 if np.all(steps < min_steps):
                     break
