@@ -189,15 +189,16 @@ class _DistanceField:
         c1 = int(np.clip(np.ceil(max(lo[0], hi[0])), 0, reference.width))
         r0 = int(np.clip(np.floor(min(lo[1], hi[1])), 0, reference.height))
         r1 = int(np.clip(np.ceil(max(lo[1], hi[1])), 0, reference.height))
-        occupied = reference.occupied[r0:r1, c0:c1]
-        if occupied.size == 0 or not occupied.any():
-            distance = np.full((max(r1 - r0, 2), max(c1 - c0, 2)), max_distance)
+        # free cells around the crop carry the distances past the reference's edge, so a
+        # point just beyond a wall on the edge still measures to that wall
+        pad = math.ceil(max_distance / res) + 1
+        occupied = np.pad(reference.occupied[r0:r1, c0:c1], pad, constant_values=False)
+        if not occupied.any():
+            distance = np.full(occupied.shape, max_distance)
         else:
             cells = ndimage.distance_transform_edt(~occupied)
             distance = np.minimum(np.asarray(cells, dtype=np.float64) * res, max_distance)
-            if distance.shape[0] < 2 or distance.shape[1] < 2:
-                distance = np.pad(distance, ((0, 1), (0, 1)), constant_values=max_distance)
-        ox, oy = reference.cell_to_world(np.array([r0, c0]))
+        ox, oy = reference.cell_to_world(np.array([r0 - pad, c0 - pad]))
         crop = OccupancyGrid.from_masks(
             np.zeros(distance.shape, dtype=bool), res, (ox - res / 2, oy - res / 2, 0.0)
         )
