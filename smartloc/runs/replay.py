@@ -71,6 +71,7 @@ localizers:
       raycast_method: edt
       global_tempering: 0.05
       refine_steps: [0.05, 1.0]
+      risf: {global_exponent: 2.0}
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:
