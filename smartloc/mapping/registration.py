@@ -96,6 +96,13 @@ class RegistrationOptions(BaseModel):
         5.0, gt=0, description="Odometry prior: heading std, degrees [G]."
     )
     asf_sigma_deg: float = Field(2.0, gt=0, description="ASF angle tolerance, degrees [G].")
+    asf_merge_deg: float = Field(
+        0.0,
+        ge=0,
+        description="Before ASF, keep only the strongest of lines whose directions (modulo "
+        "180°) are closer than this, degrees; near-duplicate Hough peaks of one wall otherwise "
+        "count twice. 0 keeps every line [G].",
+    )
     max_range: float | None = Field(
         None, gt=0, description="Compare beams only up to this range, metres (None: sensor's)."
     )
@@ -226,6 +233,22 @@ class _DistanceField:
         return np.where(inside, value, self.max_distance)
 
 
+def _merged(lines: Sequence[LineFeature], min_gap_deg: float) -> list[LineFeature]:
+    """The strongest line of every group of directions closer than ``min_gap_deg``."""
+    if min_gap_deg <= 0:
+        return list(lines)
+    gap = math.radians(min_gap_deg)
+    kept: list[LineFeature] = []
+    for line in sorted(lines, key=lambda ln: -int(ln.votes)):
+        far = all(
+            abs((float(line.theta) - float(k.theta) + math.pi / 2) % math.pi - math.pi / 2) >= gap
+            for k in kept
+        )
+        if far:
+            kept.append(line)
+    return kept
+
+
 def _endpoints(lasers: FloatArray, z: FloatArray, angles: FloatArray) -> FloatArray:
     heading = lasers[:, 2:3] + angles[None, :]
     return np.stack(
@@ -297,7 +320,11 @@ def register_scan(
         # and turn them by each candidate's heading difference.
         all_angles = np.asarray(scan.angles, dtype=np.float64)
         zhat0 = caster.ranges(compose(centre, offset)[None, :], all_angles, max_range)[0]
-        reference_lines = line_extractor(np.asarray(zhat0, dtype=np.float64), all_angles, max_range)
+        reference_lines = _merged(
+            line_extractor(np.asarray(zhat0, dtype=np.float64), all_angles, max_range),
+            o.asf_merge_deg,
+        )
+        scan_lines = _merged(scan_lines, o.asf_merge_deg)
     theta0 = float(centre[2])
     origin = centre.copy()
     prior_sigma = (

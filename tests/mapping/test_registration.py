@@ -140,3 +140,16 @@ def test_any_small_odometry_error_is_removed(dx, dy, dtheta_deg, similarity):
     tolerance = _ENDPOINT_XY if similarity == "endpoint" else 0.02
     assert math.hypot(result.pose[0] - truth[0], result.pose[1] - truth[1]) < tolerance
     assert abs(result.pose[2] - truth[2]) < math.radians(1.0)
+
+
+def test_near_duplicate_lines_are_merged_into_the_strongest():
+    from smartloc.mapping.registration import _merged
+
+    class Line:
+        def __init__(self, theta, votes):
+            self.theta, self.votes = theta, votes
+
+    lines = [Line(0.50, 40), Line(0.52, 90), Line(0.50 + math.pi - 0.01, 30), Line(1.6, 20)]
+    kept = _merged(lines, 5.0)
+    assert [(ln.theta, ln.votes) for ln in kept] == [(0.52, 90), (1.6, 20)]
+    assert _merged(lines, 0.0) == lines
