@@ -16,9 +16,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from smartloc.errors import InputFileError
 from smartloc.eval._stats import mean_std_max
-from smartloc.io._text import read_lines
+from smartloc.io._text import read_number_rows
 from smartloc.io.tum import Trajectory
 from smartloc.se2 import between, compose, inverse, wrap_angle
 
@@ -56,25 +55,7 @@ def read_relations(path: str | Path) -> Relations:
     Raises:
         InputFileError: Missing file or a malformed line (names the line).
     """
-    rows: list[list[float]] = []
-    for number, raw in read_lines(path):
-        text = raw.split("#", 1)[0].strip()
-        if not text:
-            continue
-        fields = text.split()
-        if len(fields) != 8:
-            raise InputFileError.single(
-                f"expected 8 numbers 't1 t2 x y z roll pitch yaw', found {len(fields)}",
-                file=str(path),
-                line=number,
-            )
-        try:
-            rows.append([float(v) for v in fields])
-        except ValueError as exc:
-            raise InputFileError.single(str(exc), file=str(path), line=number) from None
-    if not rows:
-        raise InputFileError.single("no relation in the file", file=str(path))
-    a = np.array(rows, dtype=np.float64)
+    a = read_number_rows(path, "t1 t2 x y z roll pitch yaw", "relation")
     return Relations(a[:, 0], a[:, 1], np.stack([a[:, 2], a[:, 3], a[:, 7]], axis=-1))
 
 

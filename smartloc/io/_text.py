@@ -10,9 +10,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
 
+import numpy as np
+import numpy.typing as npt
+
 from smartloc.errors import InputFileError
 
-__all__ = ["LineIssues", "open_text", "read_lines"]
+__all__ = ["LineIssues", "open_text", "read_lines", "read_number_rows"]
 
 _GZIP_MAGIC = b"\x1f\x8b"
 
@@ -94,3 +97,40 @@ class LineIssues:
             "repaired_readings": dict(self.repaired),
             "first_line": dict(self.first_line),
         }
+
+
+def read_number_rows(path: str | Path, columns: str, what: str) -> npt.NDArray[np.float64]:
+    """Read a whitespace table of numbers, one row a line; ``#`` starts a comment.
+
+    Args:
+        path: The file (plain or gzip).
+        columns: The column names, e.g. ``"t x y z qx qy qz qw"``; every row must have as many.
+        what: What a row is, for the empty-file message (``"pose"``, ``"relation"``).
+
+    Returns:
+        ``(rows, len(columns.split()))`` float array.
+
+    Raises:
+        InputFileError: Missing file, a row of the wrong width or with a non-number (names
+            the line), or no row at all.
+    """
+    width = len(columns.split())
+    rows: list[list[float]] = []
+    for number, raw in read_lines(path):
+        text = raw.split("#", 1)[0].strip()
+        if not text:
+            continue
+        fields = text.split()
+        if len(fields) != width:
+            raise InputFileError.single(
+                f"expected {width} numbers '{columns}', found {len(fields)} fields",
+                file=str(path),
+                line=number,
+            )
+        try:
+            rows.append([float(v) for v in fields])
+        except ValueError as exc:
+            raise InputFileError.single(str(exc), file=str(path), line=number) from None
+    if not rows:
+        raise InputFileError.single(f"no {what} in the file", file=str(path))
+    return np.array(rows, dtype=np.float64)

@@ -10,7 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 from smartloc.errors import InputFileError
-from smartloc.io._text import read_lines
+from smartloc.io._text import read_number_rows
 from smartloc.se2 import wrap_angle
 
 __all__ = ["Trajectory", "read_tum", "write_tum"]
@@ -72,25 +72,7 @@ def read_tum(path: str | Path) -> Trajectory:
     Raises:
         InputFileError: Missing file, or a line without 8 numbers (names the line).
     """
-    rows: list[list[float]] = []
-    for number, raw in read_lines(path):
-        text = raw.split("#", 1)[0].strip()
-        if not text:
-            continue
-        fields = text.split()
-        if len(fields) != 8:
-            raise InputFileError.single(
-                f"expected 8 numbers 't x y z qx qy qz qw', found {len(fields)} fields",
-                file=str(path),
-                line=number,
-            )
-        try:
-            rows.append([float(v) for v in fields])
-        except ValueError as exc:
-            raise InputFileError.single(str(exc), file=str(path), line=number) from None
-    if not rows:
-        raise InputFileError.single("no pose in the trajectory file", file=str(path))
-    a = np.array(rows, dtype=np.float64)
+    a = read_number_rows(path, "t x y z qx qy qz qw", "pose")
     if np.any(np.diff(a[:, 0]) < 0):
         bad = int(np.argmax(np.diff(a[:, 0]) < 0)) + 1
         raise InputFileError.single(
