@@ -19,9 +19,9 @@ def test_build_then_render(tmp_path: Path) -> None:
     res = _run("lem", "build", "office_floor", "--out", str(out), "--format", "json")
     assert res.exit_code == 0, res.output
     info = json.loads(res.stdout)
-    assert info["subdivisions"] == 20 and info["world"] == "office_floor"
+    assert info["subdivisions"] == 26 and info["world"] == "office_floor"
     ls = load_lemset(out)
-    assert len(ls) == 20
+    assert len(ls) == 26
     assert info["occupied_cells"] == [int(n) for n in np.count_nonzero(ls.rasters, axis=(1, 2))]
     png = tmp_path / "office.png"
     res = _run("lem", "render", str(out), "--out", str(png), "--template", "E19")

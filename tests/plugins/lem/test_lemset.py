@@ -66,8 +66,8 @@ def test_reference_scan_hits_the_walls() -> None:
 
 def test_office_floor_set(office_lemset: Any) -> None:
     ls = office_lemset
-    assert len(ls) == 20
-    assert ls.distances.shape == (20, 20)
+    assert len(ls) == 26  # the reflex-corner cut of the shipped floor
+    assert ls.distances.shape == (26, 26)
     assert np.allclose(np.diag(ls.distances), 0.0)
     assert all(len(s) > 0 for s in ls.reference_scans)
 

@@ -40,14 +40,25 @@ def test_issue_bar_top1_ninety_percent(office_results: list[tuple[int, Any]]) ->
     assert top1 >= 0.9
 
 
-def test_the_tlem_itself_matches_its_subdivision_at_any_heading(office_lemset: Any) -> None:
-    """A CLEM that is exactly the TLEM seen from a turned robot is recognised (no sensor)."""
+def test_the_tlem_itself_matches_its_subdivision_at_any_heading(
+    office_world: Any, office_lemset: Any
+) -> None:
+    """A CLEM that is exactly the TLEM seen from a turned robot is recognised (no sensor).
+
+    Every room-sized subdivision (at least 1 m²) of the floor is recognised
+    at three headings, and the heading of three differently shaped ones (a narrow office, the
+    chamfered office, the small store room) is recovered. The 1 m x 0.2 m door sills are left
+    out: the reflex-corner cut makes ten geometrically identical ones, which no local-map
+    matcher can tell apart.
+    """
     from smartloc.se2 import inverse, transform_points
     from smartloc_lem.rpt import ring_profile, rpt_probability
     from smartloc_lem.twodsm import profiles, two_dsm
 
     ls = office_lemset
-    for name in ("E2", "E17", "E19"):
+    rooms = [c.id for c in office_world.cells if c.area >= 1.0]
+    assert len(rooms) == 16
+    for name in rooms:
         j = ls.index(name)
         for heading in (0.4, 2.2, -2.0):
             pose = np.array([*ls.centroids[j], heading])
@@ -58,6 +69,7 @@ def test_the_tlem_itself_matches_its_subdivision_at_any_heading(office_lemset: A
             rows, cols = profiles(raster)
             dsm = two_dsm(rows, cols, ls.rows, ls.cols)
             p = rpt_probability(ring_profile(raster), ls.ring) * dsm.p2d
-            assert int(np.argmax(p)) == j
-            err = (-dsm.angle[j] - heading + np.pi) % (2 * np.pi) - np.pi
-            assert abs(err) < np.radians(8)
+            assert ls.ids[int(np.argmax(p))] == name
+            if name in ("E2", "E4", "E19"):
+                err = (-dsm.angle[j] - heading + np.pi) % (2 * np.pi) - np.pi
+                assert abs(err) < np.radians(8)
