@@ -16,7 +16,10 @@ Cases: *Intel tracking* (the whole log, start at the first GMapping pose); *Inte
 unknown start at ``starts`` scans spread evenly over the log, 60 scans each); *Wean global*
 (``robotdata1``, no ground truth: after the first absolute pose, the share of scans whose
 reliability at the estimate is at least 80 %, and the absolute (and, separately, odometry)
-poses published outside the map's free space).
+poses published outside the map's free space). The Wean case also reports the *reliability
+ceiling*: on every ``CeilingSearch.every``-th scan after convergence, the highest reliability of
+any pose near the published one (:func:`best_reliability_near`), which bounds what any filter
+could reach with this map and rule.
 Bars (the issue's) are judged for the shipped model; exit 1 when one fails.
 """
 
@@ -24,16 +27,23 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 import numpy as np
+import numpy.typing as npt
+from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.bench._timing import result_envelope
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
+from smartloc.se2 import compose, wrap_angle
 
-__all__ = ["MODELS", "command", "run_accuracy_bench"]
+if TYPE_CHECKING:
+    from smartloc.io.records import LaserScan
+    from smartloc.maps.raycast import RayCaster
+
+__all__ = ["MODELS", "CeilingSearch", "best_reliability_near", "command", "run_accuracy_bench"]
 
 _ROOT = Path(__file__).resolve().parents[2]
 _DATA = _ROOT.parent / "shared" / "data" / "laser"
@@ -66,6 +76,78 @@ MODELS: dict[str, dict[str, Any]] = {
 #: The shipped model, whose figures the bars judge.
 SHIPPED = "likelihood_field"
 GLOBAL_WITHIN_SCANS = 60
+
+
+class CeilingSearch(BaseModel):
+    """The local search of :func:`best_reliability_near`: a coarse, then a fine pose grid."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    coarse_m: float = Field(0.6, gt=0, description="Coarse grid half-width in x and y, metres.")
+    coarse_step_m: float = Field(0.1, gt=0, description="Coarse grid step in x and y, metres.")
+    coarse_deg: float = Field(6.0, ge=0, description="Coarse grid half-width in heading, deg.")
+    coarse_step_deg: float = Field(1.0, gt=0, description="Coarse heading step, degrees.")
+    fine_m: float = Field(0.08, ge=0, description="Fine grid half-width in x and y, metres.")
+    fine_step_m: float = Field(0.02, gt=0, description="Fine grid step in x and y, metres.")
+    fine_deg: float = Field(1.0, ge=0, description="Fine grid half-width in heading, degrees.")
+    fine_step_deg: float = Field(0.2, gt=0, description="Fine heading step, degrees.")
+    tolerance: float = Field(
+        0.10, gt=0, description="A beam agrees when |z - ẑ| < tolerance x ẑ (fraction) [S]."
+    )
+    every: int = Field(30, ge=1, description="Wean case: search every n-th later scan.")
+
+
+def _offsets(half_m: float, step_m: float, half_deg: float, step_deg: float) -> npt.NDArray[Any]:
+    n_xy = round(half_m / step_m)
+    n_th = round(half_deg / step_deg)
+    xy = np.arange(-n_xy, n_xy + 1) * step_m
+    th = np.radians(np.arange(-n_th, n_th + 1) * step_deg)
+    gx, gy, gt = np.meshgrid(xy, xy, th, indexing="ij")
+    return np.stack([gx.ravel(), gy.ravel(), gt.ravel()], axis=1)
+
+
+def _agreement(
+    raycaster: RayCaster, scan: LaserScan, poses: npt.NDArray[Any], tolerance: float
+) -> npt.NDArray[np.float64]:
+    z = np.asarray(scan.ranges, dtype=np.float64)
+    returned = np.isfinite(z) & (z > 0) & (z < scan.max_range)
+    lasers = compose(poses, np.asarray(scan.laser_offset, dtype=np.float64))
+    zh = np.asarray(raycaster.ranges(lasers, scan.angles, scan.max_range), dtype=np.float64)
+    agree = (np.abs(z - zh) < tolerance * zh) & returned
+    return np.asarray(agree.sum(axis=1) / max(1, int(returned.sum())), dtype=np.float64)
+
+
+def best_reliability_near(
+    raycaster: RayCaster,
+    scan: LaserScan,
+    pose: npt.ArrayLike,
+    search: CeilingSearch | None = None,
+) -> tuple[float, npt.NDArray[np.float64]]:
+    """The highest reliability of any pose on a coarse-then-fine grid around ``pose``.
+
+    The reliability is the filter's: the share of the returned beams (finite, positive, below
+    the maximum range) with ``|z - ẑ| < tolerance * ẑ``, ray cast from the laser pose (the
+    robot pose composed with the scan's ``laser_offset``).
+
+    Args:
+        raycaster: Expected ranges in the map.
+        scan: The measured scan.
+        pose: ``(x, y, theta)`` robot pose to search around, metres and radians.
+        search: Grid sizes and the tolerance; the defaults when omitted.
+
+    Returns:
+        ``(reliability, robot pose)`` of the best pose found (the first one on ties).
+    """
+    s = search or CeilingSearch()
+    p = np.asarray(pose, dtype=np.float64).reshape(3)
+    coarse = p + _offsets(s.coarse_m, s.coarse_step_m, s.coarse_deg, s.coarse_step_deg)
+    r = _agreement(raycaster, scan, coarse, s.tolerance)
+    centre = coarse[int(np.argmax(r))]
+    fine = centre + _offsets(s.fine_m, s.fine_step_m, s.fine_deg, s.fine_step_deg)
+    r = _agreement(raycaster, scan, fine, s.tolerance)
+    best = fine[int(np.argmax(r))].copy()
+    best[2] = float(wrap_angle(best[2]))
+    return float(r.max()), best
 
 
 def _need(path: Path) -> Path:
@@ -144,6 +226,30 @@ def _global(model: dict[str, Any], starts: int, seed: int) -> dict[str, Any]:
     }
 
 
+def _ceiling(grid: Any, log: Path, later: list[dict[str, Any]]) -> dict[str, Any]:
+    """The best reachable reliability near the published pose on every n-th later scan."""
+    from smartloc.io.robot_log import read_log
+    from smartloc.maps.raycast import make_raycaster
+
+    search = CeilingSearch()
+    scans = read_log(log).scans
+    raycaster = make_raycaster(grid, "edt")
+    picked = [c for c in later[:: search.every] if c["pose"] is not None]
+    best = np.array(
+        [best_reliability_near(raycaster, scans[c["cycle"]], c["pose"], search)[0] for c in picked]
+    )
+    if not best.size:
+        return {"scans": 0}
+    return {
+        "scans": int(best.size),
+        "every": search.every,
+        "median": float(np.median(best)),
+        "p10": float(np.percentile(best, 10)),
+        "max": float(best.max()),
+        "at_least_80_share": float(np.mean(best >= 0.8)),
+    }
+
+
 def _wean(model: dict[str, Any], seed: int) -> dict[str, Any]:
     from smartloc.maps.formats import load_map
     from smartloc.runs.replay import ReplayOptions, replay
@@ -177,6 +283,7 @@ def _wean(model: dict[str, Any], seed: int) -> dict[str, Any]:
         "scans": result.summary["cycles"],
         "converged_after_scans": conv,
         "reliability_at_least_80_share": share,
+        "reliability_ceiling": _ceiling(grid, folder / "robotdata1.log.gz", later),
         "absolute_poses_outside_free_space": off_free["localizer"],
         "odometry_poses_outside_free_space": off_free["odometry"],
         "pose_source_share": result.summary["pose_source_share"],
@@ -293,5 +400,12 @@ def command(
                 f"reliability >= 80 % on {r['reliability_at_least_80_share']} of later scans, "
                 f"{r['absolute_poses_outside_free_space']} absolute poses outside free space"
             )
+            ceil = r["reliability_ceiling"]
+            if ceil["scans"]:
+                console.print(
+                    f"  best reliability near the published pose ({ceil['scans']} scans): "
+                    f"median {ceil['median']:.2f}, max {ceil['max']:.2f}, "
+                    f">= 80 % on {ceil['at_least_80_share']:.2f}"
+                )
     if results["bars_passed"] is False:
         raise SystemExit(EXIT_CHECK_FAILED)

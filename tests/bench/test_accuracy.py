@@ -1,0 +1,98 @@
+"""Tests of the reliability-ceiling search of ``smartloc bench accuracy``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from smartloc.bench.accuracy import CeilingSearch, best_reliability_near
+from smartloc.io.records import LaserScan
+from smartloc.maps.grid import OccupancyGrid
+from smartloc.maps.raycast import ExactRayCaster
+from smartloc.se2 import Pose2D, compose
+
+
+def _room() -> OccupancyGrid:
+    """An 8 m x 6 m room (10 cm cells) with an off-centre pillar, so no pose looks alike."""
+    occ = np.zeros((60, 80), dtype=bool)
+    occ[0, :] = occ[-1, :] = True
+    occ[:, 0] = occ[:, -1] = True
+    occ[20:26, 50:58] = True
+    return OccupancyGrid.from_masks(occ, 0.1)
+
+
+def _scan_at(grid: OccupancyGrid, pose: np.ndarray, offset: Pose2D) -> LaserScan:
+    """A noise-free 180-beam scan from ``pose`` (the CMU geometry: -90 deg + i deg)."""
+    angles = -math.pi / 2 + np.radians(np.arange(180.0))
+    laser = compose(pose, np.asarray(offset))
+    z = ExactRayCaster(grid).ranges(laser[None, :], angles, 20.0)[0].astype(np.float64)
+    return LaserScan(
+        timestamp=0.0,
+        ranges=z,
+        angle_min=-math.pi / 2,
+        angle_increment=math.radians(1.0),
+        max_range=20.0,
+        laser_offset=offset,
+    )
+
+
+#: A tolerance tight enough that only poses within a few centimetres agree on every beam.
+_TIGHT = CeilingSearch(tolerance=0.01)
+
+
+def test_the_search_finds_the_true_pose_from_an_offset_start() -> None:
+    grid = _room()
+    truth = np.array([3.03, 2.47, 0.4])
+    scan = _scan_at(grid, truth, Pose2D(0.25, 0.0, 0.0))
+    start = truth + np.array([0.3, -0.2, math.radians(3.0)])
+    rel, best = best_reliability_near(ExactRayCaster(grid), scan, start, _TIGHT)
+    assert rel == pytest.approx(1.0)
+    assert np.hypot(*(best[:2] - truth[:2])) < 0.03
+    assert abs(best[2] - truth[2]) < math.radians(0.5)
+
+
+def test_the_laser_offset_is_applied() -> None:
+    """A scan taken 25 cm ahead but declared at the centre is best explained 25 cm ahead."""
+    grid = _room()
+    truth = np.array([3.03, 2.47, 0.4])
+    taken = _scan_at(grid, truth, Pose2D(0.25, 0.0, 0.0))
+    declared = LaserScan(
+        timestamp=0.0,
+        ranges=taken.ranges,
+        angle_min=taken.angle_min,
+        angle_increment=taken.angle_increment,
+        max_range=taken.max_range,
+    )
+    rc = ExactRayCaster(grid)
+    rel, best = best_reliability_near(rc, declared, truth, _TIGHT)
+    laser = compose(truth, np.array([0.25, 0.0, 0.0]))
+    assert rel == pytest.approx(1.0)
+    assert np.hypot(*(best[:2] - laser[:2])) < 0.03
+    rel_at_truth, _ = best_reliability_near(
+        rc, declared, truth, _TIGHT.model_copy(update={"coarse_m": 0.1, "fine_m": 0.0})
+    )
+    assert rel_at_truth < 1.0
+
+
+def test_a_scan_from_elsewhere_stays_unreliable() -> None:
+    """Ranges 40 % longer than the room allows agree nowhere within 10 %."""
+    grid = _room()
+    truth = np.array([3.03, 2.47, 0.4])
+    scan = _scan_at(grid, truth, Pose2D(0.0, 0.0, 0.0))
+    stretched = LaserScan(
+        timestamp=0.0,
+        ranges=scan.ranges * 1.4,
+        angle_min=scan.angle_min,
+        angle_increment=scan.angle_increment,
+        max_range=scan.max_range,
+    )
+    rel, _ = best_reliability_near(ExactRayCaster(grid), stretched, truth)
+    assert rel < 0.5
+
+
+def test_the_search_options_refuse_unknown_fields() -> None:
+    with pytest.raises(ValidationError):
+        CeilingSearch(coarse=1.0)  # type: ignore[call-arg]
