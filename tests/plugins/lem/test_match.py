@@ -32,8 +32,8 @@ def test_step_figures_are_probabilities(office_results: list[tuple[int, Any]]) -
 
 @pytest.mark.xfail(
     strict=True,
-    reason="issue bar (90 % top-1 on office_floor) not met: the benchmark measures 17.5 % "
-    "(ranking by area: 12 %); see docs/lem.md",
+    reason="issue bar (90 % top-1 on office_floor) not met: the benchmark measures 19 % "
+    "(always the largest subdivision: 11 %); see docs/lem.md",
 )
 def test_issue_bar_top1_ninety_percent(office_results: list[tuple[int, Any]]) -> None:
     top1 = np.mean([m.best == t for t, m in office_results])
