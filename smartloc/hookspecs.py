@@ -51,6 +51,9 @@ __all__ = [
     "MonitorSpec",
     "NoOptions",
     "PoseSource",
+    "Region",
+    "RegionControl",
+    "RegionSeedable",
     "SampleMode",
     "SetupContext",
     "SourceSpec",
@@ -121,6 +124,20 @@ class SetupContext:
 
 
 @dataclass(frozen=True, eq=False)
+class Region:
+    """A map region a localizer has located the robot in (e.g. a LEM subdivision).
+
+    Attributes:
+        id: The region's name (the subdivision id of the LEM set).
+        polygon: ``(K, 2)`` vertices (K >= 3) of a simple polygon in the map frame, metres, in
+            order, without a repeated closing vertex.
+    """
+
+    id: str
+    polygon: FloatArray
+
+
+@dataclass(frozen=True, eq=False)
 class Estimate:
     """A localizer's belief after a cycle.
 
@@ -132,6 +149,9 @@ class Estimate:
         figures: Quality figures of the cycle, by name: ``v_s_mm2`` (sample spread v(s) in
             mm²), ``v_s_m2`` (m²), ``reliability`` and ``corruption`` (fractions in [0, 1]),
             ``n_samples``, ... Monitors read them; the run record stores them.
+        region: The region the localizer has located the robot in, when it localizes by
+            regions and one is located this cycle (the ``lem`` localizer's subdivision);
+            ``None`` otherwise. The ``seed`` behaviour seeds sample-based localizers in it.
     """
 
     pose: Pose2D
@@ -139,6 +159,7 @@ class Estimate:
     samples: FloatArray | None = None
     weights: FloatArray | None = None
     figures: Mapping[str, float] = field(default_factory=dict)
+    region: Region | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -222,6 +243,19 @@ class Localizer(Protocol):
 
 
 @runtime_checkable
+class RegionSeedable(Protocol):
+    """Optional localizer capability: restart the belief uniformly inside a region."""
+
+    def seed_in_region(self, region: Region) -> int:
+        """Replace the samples by ones uniform inside ``region``'s polygon, uniform heading.
+
+        Returns:
+            The number of samples placed.
+        """
+        ...
+
+
+@runtime_checkable
 class Monitor(Protocol):
     """Turns a cycle's figures into events."""
 
@@ -257,6 +291,27 @@ class Control(Protocol):
 
     def say(self, text: str) -> None:
         """Record (and, when a speech behaviour voices it, speak) a message to people."""
+        ...
+
+
+@runtime_checkable
+class RegionControl(Control, Protocol):
+    """Optional extension of :class:`Control` for region seeding (the runtime implements it).
+
+    A behaviour that needs it checks ``isinstance(control, RegionControl)`` and reports a
+    clear error otherwise, so plain ``Control`` implementations stay valid.
+    """
+
+    def located_regions(self) -> Mapping[str, Region]:
+        """The regions the localizers located this cycle, by localizer config name."""
+        ...
+
+    def seed_in_region(self, region: Region) -> tuple[str, ...]:
+        """Seed every :class:`RegionSeedable` localizer inside ``region``.
+
+        Returns:
+            The config names of the localizers that were seeded.
+        """
         ...
 
 

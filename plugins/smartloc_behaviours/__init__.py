@@ -12,7 +12,10 @@ Five behaviours, one per action name of ``nets/smart_localization.yaml``:
 - ``speech`` (``say: "text"``): says the text once each time it appears in the marking; always
   logged and recorded, spoken through ``espeak-ng`` when ``speak: true`` and the program is
   installed;
-- ``samples`` (``samples: global | tracking``): switches the localizers' sample count.
+- ``samples`` (``samples: global | tracking``): switches the localizers' sample count;
+- ``seed`` (``seed: located_subdivision``): once each time the action appears in the marking,
+  seeds the sample-based localizers (MCL) uniformly inside the region a region localizer
+  (``lem``) has located, through the runtime's optional ``RegionControl``.
 """
 
 from __future__ import annotations
@@ -25,7 +28,14 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.errors import PluginError
-from smartloc.hookspecs import BehaviourSpec, Control, NoOptions, SetupContext, hookimpl
+from smartloc.hookspecs import (
+    BehaviourSpec,
+    Control,
+    NoOptions,
+    RegionControl,
+    SetupContext,
+    hookimpl,
+)
 from smartloc.net.model import ActionValue
 from smartloc.se2 import Pose2D
 from smartloc.sources import MotionCommand
@@ -34,11 +44,14 @@ __all__ = [
     "MOTION_MODES",
     "POSE_SOURCES",
     "SAMPLE_MODES",
+    "SEED_MODES",
     "UPDATE_MODES",
     "MotionBehaviour",
     "MotionOptions",
     "PoseSourceBehaviour",
     "SampleBehaviour",
+    "SeedBehaviour",
+    "SeedOptions",
     "SpeechBehaviour",
     "SpeechOptions",
     "UpdateGateBehaviour",
@@ -50,6 +63,7 @@ MOTION_MODES = ("random", "planned", "stop")
 POSE_SOURCES = ("localizer", "odometry", "none")
 UPDATE_MODES = ("normal", "skip")
 SAMPLE_MODES = ("global", "tracking")
+SEED_MODES = ("located_subdivision",)
 
 
 def _choice(action: str, value: ActionValue, allowed: tuple[str, ...]) -> str:
@@ -136,6 +150,65 @@ class SampleBehaviour:
         control.set_sample_mode("global" if mode == "global" else "tracking")
 
 
+class SeedOptions(BaseModel):
+    """Options of the ``seed`` behaviour."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    localizer: str | None = Field(
+        None,
+        description="Config name of the region localizer to take the region from (None: the"
+        " first localizer, in config order, that located one this cycle).",
+    )
+
+
+class SeedBehaviour:
+    """``seed: located_subdivision`` -> MCL's samples uniform inside the located region.
+
+    Seeds once when the action appears in the marking; while the place stays marked it does
+    nothing more; when no localizer has located a region on that cycle it retries on the next
+    cycles (logging a warning once) until one is.
+    """
+
+    def __init__(self, options: SeedOptions, context: SetupContext) -> None:
+        self.options = options
+        self._log = context.log
+        self._done = False
+        self._warned = False
+        #: ``(cycle, region id, seeded localizer names)`` of every seeding, in order.
+        self.seedings: list[tuple[int, str, tuple[str, ...]]] = []
+
+    def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
+        """Seed on the cycle the action appears (or the first later one with a region)."""
+        if "seed" not in actions:
+            self._done = False
+            self._warned = False
+            return
+        _choice("seed", actions["seed"], SEED_MODES)
+        if self._done:
+            return
+        if not isinstance(control, RegionControl):
+            raise PluginError(
+                "behaviour seed: the runtime's control does not support region seeding"
+                " (RegionControl); run it with the smartloc runtime"
+            )
+        regions = control.located_regions()
+        name = self.options.localizer
+        region = regions.get(name) if name is not None else next(iter(regions.values()), None)
+        if region is None:
+            if not self._warned:
+                self._log.warning(
+                    "seed: no localizer%s located a region this cycle; retrying",
+                    "" if name is None else f" named {name!r}",
+                )
+                self._warned = True
+            return
+        seeded = control.seed_in_region(region)
+        self._done = True
+        self.seedings.append((control.cycle, region.id, seeded))
+        self._log.info("seed: %s seeded inside %s", ", ".join(seeded) or "nothing", region.id)
+
+
 class SpeechOptions(BaseModel):
     """Options of the ``speech`` behaviour."""
 
@@ -202,13 +275,17 @@ def _samples(options: NoOptions, context: SetupContext) -> SampleBehaviour:
     return SampleBehaviour()
 
 
+def _seed(options: SeedOptions, context: SetupContext) -> SeedBehaviour:
+    return SeedBehaviour(options, context)
+
+
 def _speech(options: SpeechOptions, context: SetupContext) -> SpeechBehaviour:
     return SpeechBehaviour(options, context)
 
 
 @hookimpl
 def smartloc_behaviours() -> list[BehaviourSpec[Any]]:
-    """The five built-in behaviours."""
+    """The six built-in behaviours."""
     return [
         BehaviourSpec(
             "motion",
@@ -242,5 +319,13 @@ def smartloc_behaviours() -> list[BehaviourSpec[Any]]:
             ("samples",),
             "global / tracking samples",
             values={"samples": SAMPLE_MODES},
+        ),
+        BehaviourSpec(
+            "seed",
+            SeedOptions,
+            _seed,
+            ("seed",),
+            "seed MCL inside the located subdivision",
+            values={"seed": SEED_MODES},
         ),
     ]

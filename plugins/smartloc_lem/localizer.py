@@ -10,7 +10,8 @@ subdivision's centroid with the heading of its best 2DSM angle; its covariance i
 uniform position over the subdivision's bounding box. Figures: ``lem_p_best`` (``P_final`` of
 the best subdivision), ``lem_best`` (its index), ``lem_stable_cycles`` (updates it has stayed
 the best) and ``lem_located`` (1 when ``lem_p_best ≥ locate_threshold`` for at least
-``stable_cycles`` updates, else 0).
+``stable_cycles`` updates, else 0). While located, the estimate's ``region`` is the located
+subdivision (its id and polygon), which the ``seed`` behaviour passes on to MCL.
 
 ``lem_monitor`` raises ``SubdivisionLocated`` on every cycle in which a localizer reports
 ``lem_located = 1`` (a level, not an edge: the net decides what to do with it).
@@ -31,6 +32,7 @@ from smartloc.hookspecs import (
     CycleView,
     Estimate,
     MonitorOutput,
+    Region,
     SampleMode,
     SetupContext,
 )
@@ -175,6 +177,7 @@ class LemLocalizer:
                 "lem_stable_cycles": float(self._stable),
                 "lem_located": 1.0 if located else 0.0,
             },
+            region=Region(self.lemset.ids[j], self.lemset.polygons[j]) if located else None,
         )
 
     def subdivision(self) -> str:

@@ -34,6 +34,8 @@ from smartloc.hookspecs import (
     Monitor,
     MonitorOutput,
     PoseSource,
+    Region,
+    RegionSeedable,
     SampleMode,
     SetupContext,
 )
@@ -70,9 +72,13 @@ class RuntimeControl:
         pose_source: Where the published pose comes from.
         motion: The motion last requested.
         said: Messages said during the current cycle.
+        region_seed: Seeds the region-seedable localizers in a region, returning their names.
+        regions: The regions the localizers located this cycle, by localizer name.
     """
 
     sample_switch: Callable[[SampleMode], None]
+    region_seed: Callable[[Region], tuple[str, ...]] | None = None
+    regions: dict[str, Region] = field(default_factory=dict)
     update_enabled: bool = True
     pose_source: PoseSource = "none"
     motion: MotionCommand | None = None
@@ -103,6 +109,16 @@ class RuntimeControl:
     def say(self, text: str) -> None:
         """Record a message to people."""
         self.said.append(text)
+
+    def located_regions(self) -> Mapping[str, Region]:
+        """The regions the localizers located this cycle, by localizer config name."""
+        return dict(self.regions)
+
+    def seed_in_region(self, region: Region) -> tuple[str, ...]:
+        """Seed every region-seedable localizer inside ``region``; their names."""
+        if self.region_seed is None:
+            return ()
+        return self.region_seed(region)
 
 
 @dataclass(frozen=True)
@@ -235,7 +251,9 @@ class Runtime:
             )
             for i, p in enumerate(loaded.behaviours)
         ]
-        self.control = RuntimeControl(sample_switch=self._switch_samples)
+        self.control = RuntimeControl(
+            sample_switch=self._switch_samples, region_seed=self._seed_region
+        )
         self.marking: engine.Marking = engine.initial_marking(self.cnet)
         self.cycle = 0
         self._faults: list[Fault] = []
@@ -286,6 +304,18 @@ class Runtime:
                 stage="set_sample_mode",
                 faults=self._faults,
             )
+
+    def _seed_region(self, region: Region) -> tuple[str, ...]:
+        seeded: list[str] = []
+        for part in self.localizers:
+            if not isinstance(part.obj, RegionSeedable):
+                continue
+            placed = self._call(
+                part, "localizer", "seed_in_region", partial(part.obj.seed_in_region, region)
+            )
+            if placed is not None:
+                seeded.append(part.name)
+        return tuple(seeded)
 
     def _observe(self, hook: str, **kwargs: Any) -> None:
         if not self._has_observer[hook]:
@@ -401,6 +431,9 @@ class Runtime:
             )
             if est is not None:
                 estimates[part.name] = est
+        self.control.regions = {
+            name: est.region for name, est in estimates.items() if est.region is not None
+        }
         events: list[str] = []
         if any(f.kind == "localizer" for f in faults):
             events.append(LOCALIZER_FAULT)
