@@ -24,7 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from smartloc.errors import PluginError
-from smartloc.hookspecs import Estimate, SampleMode, SetupContext
+from smartloc.hookspecs import Estimate, Region, SampleMode, SetupContext
 from smartloc.io.records import LaserScan
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.maps.likelihood import LikelihoodField, likelihood_field
@@ -36,6 +36,7 @@ from smartloc_hough_gate.hough import HoughOptions, detect_lines
 from smartloc_mcl.kernels import endpoint_log_table, endpoint_log_weights, risf_kernel
 from smartloc_mcl.motion import sample_odometry_motion
 from smartloc_mcl.options import MclOptions
+from smartloc_mcl.region import uniform_in_polygon
 from smartloc_mcl.resample import (
     effective_sample_size,
     kld_sample_count,
@@ -446,6 +447,22 @@ class MonteCarloLocalizer:
             np.asarray(pose, dtype=np.float64), std, self.options.tracking_samples
         )
         self.weights = np.full(len(self.particles), 1.0 / len(self.particles))
+
+    def seed_in_region(self, region: Region) -> int:
+        """Restart the belief uniformly inside ``region`` (free cells), uniform heading.
+
+        The sample count is that of the current regime (``global_samples`` or
+        ``tracking_samples``); the regime itself is kept, and so is a start at a known pose
+        no longer held (the net asked for this belief explicitly).
+        """
+        o = self.options
+        n = o.global_samples if self.mode == "global" else o.tracking_samples
+        self.particles = uniform_in_polygon(region.polygon, n, self.rng, self.grid)
+        self.weights = np.full(n, 1.0 / n)
+        self._posterior = None
+        self._refined = None
+        self._hold_global = False
+        return n
 
     # ------------------------------------------------------------------ monitor support
     def agreement_at(self, pose: Pose2D, scan: LaserScan) -> float:
