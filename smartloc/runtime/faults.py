@@ -20,7 +20,7 @@ from typing import Any, Literal, TypeVar
 import numpy as np
 
 from smartloc.errors import PluginOutputError
-from smartloc.hookspecs import Estimate, MonitorOutput
+from smartloc.hookspecs import Estimate, MonitorOutput, Region
 from smartloc.se2 import Pose2D
 
 __all__ = [
@@ -147,7 +147,9 @@ def check_estimate(value: Any, who: str) -> Estimate:
     Raises:
         PluginOutputError: Not an :class:`Estimate`; non-finite pose; covariance not a finite
             symmetric ``(3, 3)`` array with a non-negative diagonal; samples not ``(N, 3)``
-            finite; weights not ``(N,)`` finite and non-negative; figures not finite numbers.
+            finite; weights not ``(N,)`` finite and non-negative; figures not finite numbers;
+            a region that is not a :class:`Region` with an id and a finite ``(K >= 3, 2)``
+            polygon.
     """
     if not isinstance(value, Estimate):
         raise PluginOutputError(f"{who}: estimate() returned {type(value).__name__}, not Estimate")
@@ -182,13 +184,26 @@ def check_estimate(value: Any, who: str) -> Estimate:
             raise PluginOutputError(f"{who}: weights must be (N,) matching the samples")
         if not np.all(np.isfinite(weights)) or np.any(weights < 0):
             raise PluginOutputError(f"{who}: weights must be finite and non-negative")
+    region = None
+    if value.region is not None:
+        region = _check_region(value.region, who)
     return Estimate(
         pose=Pose2D(pose[0], pose[1], pose[2]),
         covariance=cov,
         samples=samples,
         weights=weights,
         figures=check_figures(value.figures, who),
+        region=region,
     )
+
+
+def _check_region(value: Any, who: str) -> Region:
+    if not isinstance(value, Region) or not isinstance(value.id, str) or not value.id:
+        raise PluginOutputError(f"{who}: region must be a Region with a non-empty id")
+    poly = np.asarray(value.polygon, dtype=np.float64)
+    if poly.ndim != 2 or poly.shape[1] != 2 or len(poly) < 3 or not np.all(np.isfinite(poly)):
+        raise PluginOutputError(f"{who}: region polygon must be a finite (K >= 3, 2) array")
+    return Region(value.id, poly)
 
 
 def check_monitor_output(value: Any, who: str) -> MonitorOutput:
