@@ -32,6 +32,7 @@ def test_builtins_come_through_the_entry_point_group() -> None:
         "motion",
         "pose_source",
         "samples",
+        "seed",
         "speech",
         "update_gate",
     }

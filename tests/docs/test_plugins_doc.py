@@ -16,7 +16,7 @@ PAGE = Path(__file__).resolve().parents[2] / "docs" / "plugins.md"
 BUILTIN_PARTS = {
     "localizers": ["dead_reckoning", "replay_figures"],
     "monitors": ["hough_gate", "smart_monitors"],
-    "behaviours": ["motion", "pose_source", "update_gate", "speech", "samples"],
+    "behaviours": ["motion", "pose_source", "update_gate", "speech", "samples", "seed"],
     "sources": ["recorded"],
 }
 
