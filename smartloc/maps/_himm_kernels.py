@@ -13,7 +13,7 @@ import numba
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["integrate_modified", "integrate_original"]
+__all__ = ["integrate_scan"]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -67,7 +67,7 @@ def _walk(
 
 
 @numba.njit(cache=True, nogil=True)
-def integrate_modified(
+def integrate_scan(
     cv: npt.NDArray[np.int32],
     seen: npt.NDArray[np.bool_],
     origin_uv: npt.NDArray[np.float64],
@@ -75,42 +75,18 @@ def integrate_modified(
     hit: npt.NDArray[np.bool_],
     increment: int,
     decrement: int,
-) -> None:
-    """Unbounded accumulation: ``cv += increment`` at hits, ``cv -= decrement`` along beams."""
-    h, w = cv.shape
-    cells = np.empty((4 * (h + w) + 8, 2), dtype=np.int64)
-    for b in range(ends_uv.shape[0]):
-        n = _walk(origin_uv[0], origin_uv[1], ends_uv[b, 0], ends_uv[b, 1], cells)
-        for k in range(n):
-            r = cells[k, 0]
-            c = cells[k, 1]
-            if r < 0 or r >= h or c < 0 or c >= w:
-                continue
-            seen[r, c] = True
-            if k == n - 1 and hit[b]:
-                cv[r, c] += increment
-            else:
-                cv[r, c] -= decrement
-
-
-@numba.njit(cache=True, nogil=True)
-def integrate_original(
-    cv: npt.NDArray[np.int32],
-    seen: npt.NDArray[np.bool_],
-    origin_uv: npt.NDArray[np.float64],
-    ends_uv: npt.NDArray[np.float64],
-    hit: npt.NDArray[np.bool_],
-    increment: int,
-    decrement: int,
+    bounded: bool,
     max_value: int,
     gro: bool,
     w_centre: float,
     w_neighbour: float,
 ) -> None:
-    """Borenstein-Koren HIMM, beam by beam: clamp to ``[0, max_value]``, growth-rate operator.
+    """Integrate one scan, beam by beam: ``+increment`` at hits, ``-decrement`` along beams.
 
-    After a hit cell is incremented, the growth-rate operator replaces it by
-    ``min(max_value, w_centre * g + w_neighbour * sum(8 neighbours))``.
+    ``bounded`` is the original Borenstein-Koren HIMM: values clamped to ``[0, max_value]``
+    and, when ``gro``, the growth-rate operator replaces an incremented hit cell by
+    ``min(max_value, w_centre * g + w_neighbour * sum(8 neighbours))``. Unbounded is the
+    KIST variant: plain accumulation, no clamp, no operator.
     """
     h, w = cv.shape
     cells = np.empty((4 * (h + w) + 8, 2), dtype=np.int64)
@@ -122,19 +98,22 @@ def integrate_original(
             if r < 0 or r >= h or c < 0 or c >= w:
                 continue
             seen[r, c] = True
-            if k == n - 1 and hit[b]:
-                value = min(max_value, cv[r, c] + increment)
-                if gro:
-                    total = w_centre * value
-                    for dr in range(-1, 2):
-                        for dc in range(-1, 2):
-                            if dr == 0 and dc == 0:
-                                continue
-                            rr = r + dr
-                            cc = c + dc
-                            if 0 <= rr < h and 0 <= cc < w:
-                                total += w_neighbour * cv[rr, cc]
-                    value = min(max_value, int(total))
-                cv[r, c] = value
-            else:
-                cv[r, c] = max(0, cv[r, c] - decrement)
+            if not (k == n - 1 and hit[b]):
+                cv[r, c] = max(0, cv[r, c] - decrement) if bounded else cv[r, c] - decrement
+                continue
+            if not bounded:
+                cv[r, c] += increment
+                continue
+            value = min(max_value, cv[r, c] + increment)
+            if gro:
+                total = w_centre * value
+                for dr in range(-1, 2):
+                    for dc in range(-1, 2):
+                        if dr == 0 and dc == 0:
+                            continue
+                        rr = r + dr
+                        cc = c + dc
+                        if 0 <= rr < h and 0 <= cc < w:
+                            total += w_neighbour * cv[rr, cc]
+                value = min(max_value, int(total))
+            cv[r, c] = value

@@ -166,24 +166,20 @@ class HimmGrid:
         origin_uv = (pose[:2] - self._origin) / res
         ends_uv = (ends - self._origin) / res
         o = self.options
-        if o.method == "modified":
-            kernels.integrate_modified(
-                self._cv, self._seen, origin_uv, ends_uv, hit, o.increment, o.decrement
-            )
-        else:
-            kernels.integrate_original(
-                self._cv,
-                self._seen,
-                origin_uv,
-                ends_uv,
-                hit,
-                o.increment,
-                o.decrement,
-                o.max_value,
-                o.growth_rate_operator,
-                o.gro_centre_weight,
-                o.gro_neighbour_weight,
-            )
+        kernels.integrate_scan(
+            self._cv,
+            self._seen,
+            origin_uv,
+            ends_uv,
+            hit,
+            o.increment,
+            o.decrement,
+            o.method == "original",
+            o.max_value,
+            o.growth_rate_operator,
+            o.gro_centre_weight,
+            o.gro_neighbour_weight,
+        )
         self.scans_integrated += 1
 
     def _decide(
