@@ -18,7 +18,9 @@ __all__ = [
     "EXIT_OK",
     "EXIT_USER_ERROR",
     "FORMAT_META_KEY",
+    "JSON_ASKED_META_KEY",
     "LazyGroup",
+    "asks_for_json",
     "emit_json",
     "err_console",
     "format_option",
@@ -103,6 +105,38 @@ def report_user_error(exc: UserError, *, as_json: bool = False) -> None:
         console.print(f"[bold red]error:[/] {exc}", markup=True)
 
 
+#: Key in ``click.Context.meta``: the command line holds ``--format json`` (seen before parsing).
+JSON_ASKED_META_KEY = "smartloc.json_asked"
+
+
+def asks_for_json(args: list[str]) -> bool:
+    """Whether a command line asks for ``--format json`` (before the ``--`` separator)."""
+    for i, arg in enumerate(args):
+        if arg == "--":
+            return False
+        if arg == "--format=json" or (arg == "--format" and args[i + 1 : i + 2] == ["json"]):
+            return True
+    return False
+
+
+def _json_asked(ctx: click.Context) -> bool:
+    return ctx.meta.get(FORMAT_META_KEY) == "json" or bool(ctx.meta.get(JSON_ASKED_META_KEY))
+
+
+def report_usage_error(exc: click.UsageError) -> None:
+    """Print a click usage error (bad option value, missing argument) as JSON on standard output.
+
+    The payload has the same ``error`` key as a user error, the command concerned and a hint.
+    """
+    command = exc.ctx.command_path if exc.ctx is not None else None
+    payload: dict[str, Any] = {
+        "error": exc.format_message(),
+        "command": command,
+        "hint": f"see '{command or 'smartloc'} --help'",
+    }
+    sys.stdout.write(json.dumps(payload, indent=2) + "\n")
+
+
 class LazyGroup(click.Group):
     """A click group whose subcommands are imported only when used.
 
@@ -129,12 +163,27 @@ class LazyGroup(click.Group):
             return command
         return super().get_command(ctx, cmd_name)
 
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        # Remember whether JSON was asked for before any option is parsed, so a usage error
+        # (a bad option value, a missing file) raised while parsing is JSON as well.
+        if asks_for_json(args):
+            ctx.meta[JSON_ASKED_META_KEY] = True
+        return super().parse_args(ctx, args)
+
     def invoke(self, ctx: click.Context) -> Any:
         try:
             return super().invoke(ctx)
         except UserError as exc:
-            report_user_error(exc, as_json=ctx.meta.get(FORMAT_META_KEY) == "json")
+            report_user_error(exc, as_json=_json_asked(ctx))
             ctx.exit(EXIT_USER_ERROR)
         except SmartlocError as exc:
-            err_console().print(f"[bold red]error:[/] {exc}", markup=True)
+            if _json_asked(ctx):
+                sys.stdout.write(json.dumps({"error": str(exc)}, indent=2) + "\n")
+            else:
+                err_console().print(f"[bold red]error:[/] {exc}", markup=True)
+            ctx.exit(EXIT_USER_ERROR)
+        except click.UsageError as exc:
+            if not _json_asked(ctx):
+                raise
+            report_usage_error(exc)
             ctx.exit(EXIT_USER_ERROR)
