@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import gzip
 import io
+import math
+import re
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -114,23 +116,39 @@ def read_number_rows(path: str | Path, columns: str, what: str) -> npt.NDArray[n
         InputFileError: Missing file, a row of the wrong width or with a non-number (names
             the line), or no row at all.
     """
-    width = len(columns.split())
+    names = columns.split()
+    width = len(names)
     rows: list[list[float]] = []
     for number, raw in read_lines(path):
-        text = raw.split("#", 1)[0].strip()
-        if not text:
+        text = raw.split("#", 1)[0]
+        matches = list(re.finditer(r"\S+", text))
+        if not matches:
             continue
-        fields = text.split()
-        if len(fields) != width:
+        if len(matches) != width:
             raise InputFileError.single(
-                f"expected {width} numbers '{columns}', found {len(fields)} fields",
+                f"expected {width} numbers '{columns}', found {len(matches)} fields",
                 file=str(path),
                 line=number,
             )
-        try:
-            rows.append([float(v) for v in fields])
-        except ValueError as exc:
-            raise InputFileError.single(str(exc), file=str(path), line=number) from None
+        row: list[float] = []
+        for name, match in zip(names, matches, strict=True):
+            try:
+                value = float(match.group())
+            except ValueError:
+                value = math.nan
+                problem = f"{name} is not a number: {match.group()!r}"
+            else:
+                problem = f"{name} is {value} (not a finite number)"
+            if not math.isfinite(value):
+                raise InputFileError.single(
+                    problem,
+                    file=str(path),
+                    line=number,
+                    column=match.start() + 1,
+                    hint=f"every field of '{columns}' must be a finite number",
+                )
+            row.append(value)
+        rows.append(row)
     if not rows:
         raise InputFileError.single(f"no {what} in the file", file=str(path))
     return np.array(rows, dtype=np.float64)
