@@ -218,6 +218,12 @@ def read_run(path: str | Path) -> RunReader:
             file=name,
             hint="give the run.jsonl that `smartloc run --out DIR` wrote",
         ) from exc
+    except UnicodeDecodeError as exc:
+        raise InputFileError.single(
+            f"not UTF-8 text (byte {exc.start} cannot be decoded), so not a run record",
+            file=name,
+            hint="give the run.jsonl that `smartloc run --out DIR` wrote",
+        ) from None
     header: Mapping[str, Any] | None = None
     cycles: list[tuple[int, Mapping[str, Any]]] = []
     for lineno, line in enumerate(text.splitlines(), start=1):
@@ -259,4 +265,10 @@ def read_run(path: str | Path) -> RunReader:
                 path=("marking",),
             )
         cycles.append((lineno, data))
+    if header is None and not cycles:
+        raise InputFileError.single(
+            "the run record is empty: no header line and no cycle line",
+            file=name,
+            hint="give the run.jsonl that `smartloc run --out DIR` wrote",
+        )
     return RunReader(path=p, header=header, cycles=tuple(cycles))
