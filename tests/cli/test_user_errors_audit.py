@@ -1,0 +1,261 @@
+"""The user's audit: every command given the inputs users get wrong exits 2 with a located message.
+
+Each case is a command line fed one bad input (a missing file, a folder, an empty or binary file,
+a truncated gzip, YAML with a tab / a duplicate key / a wrong type / an unknown key, a net arc to
+an unknown place, a PNML with a DOCTYPE, a log or TUM line that is malformed, a bad option
+value). The bar (DESIGN.md section 10): exit status 2, no Python traceback, a message that names
+the file (and the line, column or element when there is one) and what is wrong; with
+``--format json`` the error is pure JSON on standard output.
+
+The cases marked "was broken" failed the bar before the audit (a traceback, exit 0 on bad
+input, or text instead of JSON); the others keep the bar from regressing.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from smartloc.cli import main
+from tests.conftest import REPO
+
+NET = REPO / "nets" / "smart_localization.yaml"
+
+_FLASER = "FLASER 3 1.0 2.0 3.0 0 0 0 0 0 0 {t} host {t}\n"
+_TUM = "{t} 0.5 0.25 0 0 0 0 1\n"
+
+
+def _write_inputs(root: Path) -> None:
+    """Write every bad input of the audit under ``root``."""
+    net = NET.read_text(encoding="utf-8")
+    (root / "adir").mkdir()
+    (root / "empty.yaml").write_text("", encoding="utf-8")
+    (root / "empty.jsonl").write_text("", encoding="utf-8")
+    binary = bytes(range(256)) * 8
+    for name in ("bin.yaml", "bin.tum", "bin.jsonl", "bin.log"):
+        (root / name).write_bytes(binary)
+    whole = gzip.compress("".join(_FLASER.format(t=i) for i in range(400)).encode())
+    (root / "trunc.log.gz").write_bytes(whole[: len(whole) // 2])
+    whole_tum = gzip.compress("".join(_TUM.format(t=i) for i in range(400)).encode())
+    (root / "trunc.tum.gz").write_bytes(whole_tum[: len(whole_tum) // 2])
+    (root / "tab.yaml").write_text(net.replace("  - {id: P1,", "\t- {id: P1,", 1), encoding="utf-8")
+    (root / "dup.yaml").write_text(
+        net.replace("name: smart_localization\n", "name: smart_localization\nname: twice\n", 1),
+        encoding="utf-8",
+    )
+    (root / "wrongtype.yaml").write_text(
+        net.replace("format: 1\n", "format: one\n", 1), encoding="utf-8"
+    )
+    (root / "unknownkey.yaml").write_text(
+        net.replace("format: 1\n", "format: 1\ncolour: red\n", 1), encoding="utf-8"
+    )
+    (root / "unknownplace.yaml").write_text(
+        net.replace("in: [P2]", "in: [P99]", 1), encoding="utf-8"
+    )
+    (root / "doctype.pnml").write_text(
+        '<?xml version="1.0"?>\n<!DOCTYPE pnml [<!ENTITY x "boom">]>\n'
+        '<pnml xmlns="http://www.pnml.org/version-2009/grammar/pnml"><net id="n"'
+        ' type="http://www.pnml.org/version-2009/grammar/ptnet"><page id="g">'
+        '<place id="p1"><name><text>&x;</text></name></place></page></net></pnml>\n',
+        encoding="utf-8",
+    )
+    good = "".join(_FLASER.format(t=i) for i in range(3))
+    (root / "carmen_bad.log").write_text(good + "FLASER 3 1.0 2.0\n" + good, encoding="utf-8")
+    (root / "cmu_bad.log").write_text(
+        "O 0 0 0 0.1\nL 0 0 0 0 0 0 " + "100 " * 180 + "0.2\nL 1 2 zz\n", encoding="utf-8"
+    )
+    tum = "".join(_TUM.format(t=i) for i in range(5))
+    (root / "ok.tum").write_text(tum, encoding="utf-8")
+    (root / "fewcols.tum").write_text(tum + "5 0.5 0.25\n", encoding="utf-8")
+    (root / "nan.tum").write_text(tum + "5 0.5 nan 0 0 0 0 1\n", encoding="utf-8")
+    (root / "inf.relations").write_text("0 1 0 0 0 0 0 inf\n", encoding="utf-8")
+    (root / "text.jsonl").write_text("this is not a run record\n", encoding="utf-8")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One bad command line and what its message must name.
+
+    Attributes:
+        id: The pytest id.
+        args: The command line after ``smartloc``; ``{d}`` is the inputs folder.
+        shows: Substrings the error must contain (``{d}`` replaced), e.g. ``"bad.log:16"``.
+    """
+
+    id: str
+    args: tuple[str, ...]
+    shows: tuple[str, ...] = field(default_factory=tuple)
+
+
+def _case(case_id: str, command: str, *shows: str) -> Case:
+    return Case(case_id, tuple(command.split()), shows)
+
+
+CASES = [
+    # --- nets: every reading command shares the readers; one command per input kind.
+    _case("net-check-missing", "net check {d}/absent.yaml", "absent.yaml", "file not found"),
+    _case("net-show-folder", "net show {d}/adir", "adir"),
+    _case("net-run-empty", "net run {d}/empty.yaml --events LocSucc", "empty.yaml:1:1", "empty"),
+    _case("net-show-binary", "net show {d}/bin.yaml", "bin.yaml", "UTF-8"),
+    _case("verify-tab", "verify {d}/tab.yaml", "tab.yaml:17:1", "tabs"),
+    _case("analyze-duplicate-key", "analyze -q {d}/dup.yaml", "dup.yaml:4:1", "duplicate key"),
+    _case(
+        "net-render-wrong-type", "net render {d}/wrongtype.yaml -o {d}/x.dot", "wrongtype.yaml:2"
+    ),
+    _case("net-show-unknown-key", "net show {d}/unknownkey.yaml", "unknownkey.yaml:3:1", "colour"),
+    _case(
+        "net-check-unknown-place", "net check {d}/unknownplace.yaml", "unknownplace.yaml:", "P99"
+    ),
+    _case("net-convert-doctype", "net convert {d}/doctype.pnml {d}/x.yaml", "doctype.pnml:2"),
+    _case("net-run-unknown-event", "net run " + str(NET) + " --events Foo", "Foo"),
+    # was broken: a click usage error (a folder given for FILE) was text even with --format json.
+    _case("net-convert-folder", "net convert {d}/adir {d}/x.pnml", "adir", "directory"),
+    _case("net-render-folder", "net render {d}/adir -o {d}/x.dot", "adir", "directory"),
+    _case("verify-junit-folder", "verify " + str(NET) + " --junit {d}/adir", "adir", "directory"),
+    # --- logs
+    _case("log-info-missing", "log info {d}/absent.log", "absent.log", "file not found"),
+    _case("log-info-folder", "log info {d}/adir", "adir", "directory"),
+    _case("log-info-binary", "log info {d}/bin.log", "bin.log", "no CARMEN message"),
+    _case("log-info-truncated-gzip", "log info {d}/trunc.log.gz", "trunc.log.gz", "truncated"),
+    _case("log-info-strict-carmen", "log info --strict {d}/carmen_bad.log", "carmen_bad.log:4"),
+    _case("log-info-strict-cmu", "log info --strict {d}/cmu_bad.log", "cmu_bad.log:3"),
+    # --- trajectories and relations
+    _case(
+        "eval-ate-few-columns", "eval ate {d}/fewcols.tum {d}/ok.tum", "fewcols.tum:6", "3 fields"
+    ),
+    _case("eval-ate-binary", "eval ate {d}/ok.tum {d}/bin.tum", "bin.tum:1"),
+    _case("eval-ate-truncated-gzip", "eval ate {d}/trunc.tum.gz {d}/ok.tum", "trunc.tum.gz"),
+    _case("eval-ate-empty", "eval ate {d}/empty.yaml {d}/ok.tum", "empty.yaml", "no pose"),
+    # was broken: NaN and inf were read as numbers (eval relations printed NaN errors, exit 0).
+    _case("eval-ate-nan", "eval ate {d}/nan.tum {d}/ok.tum", "nan.tum:6:7", "y is nan"),
+    _case(
+        "eval-relations-inf",
+        "eval relations {d}/ok.tum {d}/inf.relations",
+        "inf.relations:1:15",
+        "yaw is inf",
+    ),
+    _case(
+        "eval-relations-nan-poses",
+        "eval relations {d}/nan.tum {d}/inf.relations",
+        "nan.tum:6:7",
+    ),
+    # --- run records
+    # was broken: a binary run record gave a UnicodeDecodeError traceback.
+    _case("conform-binary", "conform {d}/bin.jsonl " + str(NET), "bin.jsonl", "UTF-8"),
+    # was broken: an empty run record "conformed" (exit 0, fitness 1.0, 0 cycles).
+    _case("conform-empty", "conform {d}/empty.jsonl " + str(NET), "empty.jsonl", "empty"),
+    _case("conform-not-json", "conform {d}/text.jsonl " + str(NET), "text.jsonl:1:1", "JSON"),
+    # was broken (JSON): click's own folder check.
+    _case("conform-folder", "conform {d}/adir " + str(NET), "adir", "directory"),
+    # --- configs, worlds, simulator
+    _case("run-missing", "run {d}/absent.yaml", "absent.yaml", "file not found"),
+    _case("run-unknown-key", "run {d}/unknownkey.yaml", "unknownkey.yaml:3:1", "colour"),
+    _case("run-folder", "run {d}/adir", "adir", "directory"),
+    _case("world-check-tab", "world check {d}/tab.yaml", "tab.yaml:17:1", "tabs"),
+    _case("world-check-empty", "world check {d}/empty.yaml", "empty.yaml:1:1"),
+    _case("sim-options-duplicate", "sim corridor --options {d}/dup.yaml --out {d}/s", "dup.yaml"),
+    _case("sim-options-missing", "sim corridor --options {d}/absent.yaml", "absent.yaml"),
+    _case("sim-bad-crowd", "sim corridor --crowd x --out {d}/s", "--crowd", "T:D:K"),
+    _case("sim-unknown-world", "sim nosuchworld --out {d}/s", "nosuchworld", "bundled worlds"),
+    # --- replay options (checked before any log is read)
+    _case(
+        "replay-pose-two-numbers",
+        "replay {d}/carmen_bad.log --initial-pose 1,2",
+        "--initial-pose",
+        "x,y,theta",
+    ),
+    _case(
+        "replay-pose-not-numbers",
+        "replay {d}/carmen_bad.log --initial-pose a,b,c",
+        "--initial-pose",
+    ),
+    _case("replay-negative-max-scans", "replay {d}/carmen_bad.log --max-scans -1", "--max-scans"),
+    _case("map-build-negative-max-scans", "map build {d}/carmen_bad.log --max-scans -1", "-1"),
+    _case("replay-missing-log", "replay {d}/absent.log", "absent.log", "file not found"),
+    # --- maps
+    _case("map-info-tab", "map info {d}/tab.yaml", "tab.yaml:17:1"),
+    _case("map-info-wrong-type", "map info {d}/wrongtype.yaml", "wrongtype.yaml"),
+    _case("schema-output-folder", "schema -o {d}/adir", "adir", "directory"),
+]
+
+
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("bad_inputs")
+    _write_inputs(root)
+    return root
+
+
+def _invoke(args: list[str], cwd: Path) -> tuple[int, str, str, BaseException | None]:
+    old = Path.cwd()
+    os.chdir(cwd)  # outputs a command might write by default land in the test's folder
+    try:
+        result = CliRunner(env={"COLUMNS": "200"}).invoke(main, args)
+    finally:
+        os.chdir(old)
+    return result.exit_code, result.stdout, result.stderr, result.exception
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
+def test_bad_input_is_a_located_message_and_exit_2(case: Case, inputs: Path) -> None:
+    args = [a.replace("{d}", str(inputs)) for a in case.args]
+    code, stdout, stderr, exc = _invoke(args, inputs)
+    assert exc is None or isinstance(exc, SystemExit), f"traceback: {exc!r}"
+    assert code == 2, stdout + stderr
+    text = stdout + stderr
+    assert "Traceback" not in text
+    for needle in case.shows:
+        assert needle.replace("{d}", str(inputs)) in text, text
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
+def test_with_format_json_the_error_is_json_on_stdout(case: Case, inputs: Path) -> None:
+    args = [a.replace("{d}", str(inputs)) for a in case.args]
+    code, stdout, _stderr, exc = _invoke([*args, "--format", "json"], inputs)
+    assert exc is None or isinstance(exc, SystemExit), f"traceback: {exc!r}"
+    assert code == 2
+    payload = json.loads(stdout)
+    shown = _as_text(payload)
+    assert shown.strip(), stdout
+    for needle in case.shows:
+        assert needle.replace("{d}", str(inputs)) in shown, shown
+
+
+def _as_text(payload: dict[str, object]) -> str:
+    """The errors of a JSON answer as the CLI prints them (``file:line:column: message``).
+
+    A single-file command answers ``{"error", "diagnostics"}``; ``verify`` and ``net check``
+    answer per file (``{"nets": [...]}``, ``{"files": [{"errors": [...]}]}``).
+    """
+    lines = [str(payload[k]) for k in ("error", "hint") if payload.get(k)]
+    for key in ("diagnostics", "errors"):
+        for d in payload.get(key, []):  # type: ignore[attr-defined]
+            where = ":".join(str(d[k]) for k in ("file", "line", "column") if d[k] is not None)
+            lines.append(f"{where}: {d['path']}: {d['message']} (hint: {d['hint']})")
+    for key in ("nets", "files"):
+        for item in payload.get(key, []):  # type: ignore[attr-defined]
+            lines.append(_as_text(item))
+    return "\n".join(line for line in lines if line)
+
+
+def test_a_usage_error_with_format_json_names_the_command_and_its_help() -> None:
+    result = CliRunner().invoke(main, ["replay", "x.log", "--max-scans", "-1", "--format=json"])
+    assert result.exit_code == 2
+    payload = json.loads(result.stdout)
+    assert "--max-scans" in payload["error"] and "-1" in payload["error"]
+    assert payload["command"].endswith("replay")
+    assert payload["hint"].endswith("replay --help'")
+
+
+def test_a_usage_error_without_json_stays_click_text_on_stderr() -> None:
+    result = CliRunner().invoke(main, ["replay", "x.log", "--max-scans", "-1"])
+    assert result.exit_code == 2
+    assert result.stdout == ""
+    assert "Invalid value for '--max-scans'" in result.stderr
+    assert "Usage:" in result.stderr
