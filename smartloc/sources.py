@@ -401,12 +401,14 @@ def frames_from_records(
 
 @dataclass
 class RecordedSource:
-    """Frames replayed from a recorded file: JSON lines of frames, or a CARMEN log.
+    """Frames replayed from a recorded file: JSON lines of frames, a laser log, or a ROS bag.
 
     The format: ``.jsonl`` files hold the frame format of :func:`read_frames_jsonl`; CMU Wean
     logs (``robotdata*.log``, recognised by content) are read with
-    :func:`smartloc.io.cmu.read_cmu`; anything else (``.log``, ``.clf``, ``.gz``) is read as
-    CARMEN (streamed by :func:`smartloc.io.carmen.iter_carmen`; rear lasers are ignored).
+    :func:`smartloc.io.cmu.read_cmu`; ROS bags (``.bag``, a ROS 2 bag directory, ``.db3``,
+    ``.mcap``) with :func:`smartloc.io.rosbag.read_rosbag`; anything else (``.log``, ``.clf``,
+    ``.gz``) is read as CARMEN (streamed by :func:`smartloc.io.carmen.iter_carmen`; rear lasers
+    are ignored).
 
     Attributes:
         path: The recorded file.
@@ -420,11 +422,15 @@ class RecordedSource:
     _closed: bool = field(default=False, init=False, repr=False)
 
     @property
-    def kind(self) -> Literal["jsonl", "carmen", "cmu"]:
-        """``jsonl`` (by the file name), ``cmu`` (CMU Wean logs, by content) or ``carmen``."""
+    def kind(self) -> Literal["jsonl", "carmen", "cmu", "rosbag"]:
+        """``jsonl`` (by name), ``rosbag`` (by path), ``cmu`` (by content) or ``carmen``."""
         if self.path.name.endswith(".jsonl"):
             return "jsonl"
         from smartloc.io.cmu import looks_like_cmu
+        from smartloc.io.rosbag import looks_like_rosbag
+
+        if looks_like_rosbag(self.path):
+            return "rosbag"
 
         return "cmu" if self.path.is_file() and looks_like_cmu(self.path) else "carmen"
 
@@ -432,10 +438,10 @@ class RecordedSource:
         kind = self.kind
         if kind == "jsonl":
             return read_frames_jsonl(self.path)
-        if kind == "cmu":
-            from smartloc.io.cmu import read_cmu
+        if kind in ("cmu", "rosbag"):
+            from smartloc.io.robot_log import read_log
 
-            log = read_cmu(self.path)
+            log = read_log(self.path)
             stream: list[LaserScan | OdometryReading] = [*log.odometry, *log.scans]
             stream.sort(key=lambda r: r.timestamp)  # stable: odometry first at equal times
             return frames_from_records(stream)

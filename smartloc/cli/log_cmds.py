@@ -1,4 +1,4 @@
-"""``smartloc log ...``: inspect robot laser logs (CARMEN, CMU)."""
+"""``smartloc log ...``: inspect robot laser logs (CARMEN, CMU, ROS bags) and convert them."""
 
 from __future__ import annotations
 
@@ -15,19 +15,32 @@ __all__ = ["log"]
 
 @click.group()
 def log() -> None:
-    """Inspect robot laser logs (CARMEN, CMU Wean; plain or gzip).
+    """Inspect robot laser logs (CARMEN, CMU Wean; plain or gzip; ROS 1 and ROS 2 bags).
 
     \b
     Example:
       smartloc log info ../shared/data/laser/intel-910-raw.clf.gz
+      smartloc log to-rosbag ../shared/data/laser/intel-910-raw.clf.gz intel.bag --ros 1
     """
+
+
+def _topic_options(fn: Any) -> Any:
+    fn = click.option(
+        "--odom-topic", help="ROS bags: the nav_msgs/Odometry topic (default: the only one)."
+    )(fn)
+    return click.option(
+        "--scan-topic", help="ROS bags: the sensor_msgs/LaserScan topic (default: the only one)."
+    )(fn)
 
 
 @log.command()
 @click.argument("log_file", type=click.Path(path_type=Path))
 @click.option("--strict", is_flag=True, help="Stop at the first malformed line (file:line).")
+@_topic_options
 @format_option
-def info(log_file: Path, strict: bool, fmt: str) -> None:
+def info(
+    log_file: Path, strict: bool, scan_topic: str | None, odom_topic: str | None, fmt: str
+) -> None:
     """Summarise LOG_FILE: messages by type, laser geometry, duration, path, skipped lines.
 
     \b
@@ -36,7 +49,8 @@ def info(log_file: Path, strict: bool, fmt: str) -> None:
     """
     from smartloc.io.robot_log import read_log, summarize_log
 
-    summary = summarize_log(read_log(log_file, strict=strict))
+    data = read_log(log_file, strict=strict, scan_topic=scan_topic, odom_topic=odom_topic)
+    summary = summarize_log(data)
     if fmt == "json":
         emit_json(summary)
         return
@@ -84,7 +98,10 @@ def _print_summary(s: dict[str, Any]) -> None:
     "-o", "--output", type=click.Path(path_type=Path), required=True, help="TUM file to write."
 )
 @click.option("--force", is_flag=True, help="Overwrite OUTPUT if it exists.")
-def odometry(log_file: Path, output: Path, force: bool) -> None:
+@_topic_options
+def odometry(
+    log_file: Path, output: Path, force: bool, scan_topic: str | None, odom_topic: str | None
+) -> None:
     """Write the odometry pose of every scan of LOG_FILE as a TUM trajectory.
 
     Useful to evaluate raw odometry with ``smartloc eval``.
@@ -99,7 +116,7 @@ def odometry(log_file: Path, output: Path, force: bool) -> None:
 
     if output.exists() and not force:
         raise UserError(f"{output} exists; pass --force to overwrite it")
-    data = read_log(log_file)
+    data = read_log(log_file, scan_topic=scan_topic, odom_topic=odom_topic)
     scans = [s for s in data.scans if s.odometry is not None]
     if not scans:
         raise UserError(f"{log_file}: no scan carries an odometry pose")
@@ -110,3 +127,50 @@ def odometry(log_file: Path, output: Path, force: bool) -> None:
         comment=f"odometry of the scans of {log_file.name}",
     )
     out_console().print(f"wrote {len(scans)} poses to {output}")
+
+
+@log.command("to-rosbag")
+@click.argument("log_file", type=click.Path(path_type=Path))
+@click.argument("bag", type=click.Path(path_type=Path))
+@click.option(
+    "--ros",
+    "version",
+    type=click.Choice(["1", "2"]),
+    default="2",
+    show_default=True,
+    help="1: a ROS 1 .bag file (Noetic types); 2: a ROS 2 bag directory (sqlite3, Humble).",
+)
+@click.option("--scan-topic", default="/scan", show_default=True, help="Topic of the scans.")
+@click.option("--odom-topic", default="/odom", show_default=True, help="Topic of the odometry.")
+@format_option
+def to_rosbag(
+    log_file: Path, bag: Path, version: str, scan_topic: str, odom_topic: str, fmt: str
+) -> None:
+    """Write the scans and odometry of LOG_FILE as a ROS bag (for rviz, ros2 bag, evo, ...).
+
+    Scans become sensor_msgs/LaserScan, odometry nav_msgs/Odometry, and the laser mounting one
+    /tf_static transform base_link -> laser. BAG must not exist (nothing is overwritten).
+
+    \b
+    Example:
+      smartloc log to-rosbag ../shared/data/laser/cmu-wean/robotdata1.log.gz wean1 --ros 2
+    """
+    from smartloc.io.robot_log import read_log
+    from smartloc.io.rosbag import write_rosbag
+
+    data = read_log(log_file)
+    written = write_rosbag(
+        data, bag, version=int(version), scan_topic=scan_topic, odom_topic=odom_topic
+    )
+    result = {
+        "bag": str(written),
+        "ros": int(version),
+        "scans": len(data.scans),
+        "odometry": len(data.odometry) or sum(s.odometry is not None for s in data.scans),
+    }
+    if fmt == "json":
+        emit_json(result)
+        return
+    out_console().print(
+        f"wrote {result['scans']} scans and {result['odometry']} odometry messages to {written}"
+    )

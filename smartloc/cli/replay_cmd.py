@@ -40,7 +40,7 @@ def _stats(name: str, stats: dict[str, float] | None, unit: str, digits: int) ->
 
 
 @click.command("replay")
-@click.argument("log", type=click.Path(path_type=Path, dir_okay=False))
+@click.argument("log", type=click.Path(path_type=Path))
 @click.option(
     "--map",
     "map_path",

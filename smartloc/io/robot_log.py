@@ -22,7 +22,7 @@ class RobotLog:
 
     Attributes:
         path: The file it was read from.
-        format: ``"carmen"`` or ``"cmu"``.
+        format: ``"carmen"``, ``"cmu"`` or ``"rosbag"``.
         scans: Front laser scans in file order.
         rear_scans: Rear laser scans (CARMEN ``RLASER``), if any.
         odometry: Odometry readings in file order.
@@ -50,12 +50,25 @@ class RobotLog:
         return np.array(poses, dtype=np.float64).reshape(-1, 3)
 
 
-def read_log(path: str | Path, *, strict: bool = False) -> RobotLog:
-    """Read a CARMEN or CMU laser log, detecting the format from its content.
+def read_log(
+    path: str | Path,
+    *,
+    strict: bool = False,
+    scan_topic: str | None = None,
+    odom_topic: str | None = None,
+) -> RobotLog:
+    """Read a CARMEN or CMU laser log or a ROS bag, detecting the format.
+
+    ROS bags are recognised by their path (a ``.bag`` file, a ROS 2 bag directory, a ``.db3`` or
+    ``.mcap`` file) and read by :func:`smartloc.io.rosbag.read_rosbag`; text logs by content.
 
     Args:
-        path: The log file (plain text or gzip).
-        strict: Raise on the first malformed line instead of skipping and counting it.
+        path: The log file (plain text or gzip) or bag.
+        strict: Raise on the first malformed line instead of skipping and counting it (text
+            logs).
+        scan_topic: The bag's LaserScan topic (default: the only one, or ``/scan``).
+        odom_topic: The bag's Odometry topic (default: the only one, or ``/odom``, else
+            ``/tf``).
 
     Returns:
         The log.
@@ -66,7 +79,10 @@ def read_log(path: str | Path, *, strict: bool = False) -> RobotLog:
     """
     from smartloc.io.carmen import read_carmen
     from smartloc.io.cmu import looks_like_cmu, read_cmu
+    from smartloc.io.rosbag import looks_like_rosbag, read_rosbag
 
+    if looks_like_rosbag(path):
+        return read_rosbag(path, scan_topic=scan_topic, odom_topic=odom_topic)
     if looks_like_cmu(path):
         return read_cmu(path, strict=strict)
     return read_carmen(path, strict=strict)
