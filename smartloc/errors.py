@@ -15,6 +15,7 @@ __all__ = [
     "ConfigError",
     "Diagnostic",
     "EngineError",
+    "FileAccessError",
     "FormulaError",
     "InputFileError",
     "InvalidMarkingError",
@@ -190,6 +191,27 @@ class OutputFileError(UserError):
 
     Nothing already on disk is changed when this is raised.
     """
+
+
+class FileAccessError(UserError):
+    """The operating system refused to read or write a file the user named.
+
+    A folder on the path is missing or is a file, permission is denied, the disk is full. The
+    CLI turns any such ``OSError`` that names its file into this error (exit status 2).
+    """
+
+    def __init__(self, filename: str, reason: str) -> None:
+        self.filename = filename
+        self.reason = reason
+        super().__init__(
+            f"{filename}: {reason} (hint: check the path - every folder on it must exist and"
+            " be a folder you may read and write)"
+        )
+
+    @classmethod
+    def from_os_error(cls, exc: OSError) -> FileAccessError:
+        """Wrap an ``OSError`` that carries a file name."""
+        return cls(str(exc.filename), exc.strerror or str(exc))
 
 
 class UnknownNameError(UserError, LookupError):

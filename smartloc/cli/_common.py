@@ -11,7 +11,7 @@ from typing import Any, TypeVar
 import click
 from rich.console import Console
 
-from smartloc.errors import InputFileError, SmartlocError, UserError
+from smartloc.errors import FileAccessError, InputFileError, SmartlocError, UserError
 
 __all__ = [
     "EXIT_CHECK_FAILED",
@@ -186,4 +186,11 @@ class LazyGroup(click.Group):
             if not _json_asked(ctx):
                 raise
             report_usage_error(exc)
+            ctx.exit(EXIT_USER_ERROR)
+        except OSError as exc:
+            # A file the user named could not be read or written (a missing folder on an output
+            # path, no permission, a full disk): a located user error, never a traceback.
+            if exc.filename is None:
+                raise
+            report_user_error(FileAccessError.from_os_error(exc), as_json=_json_asked(ctx))
             ctx.exit(EXIT_USER_ERROR)
