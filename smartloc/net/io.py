@@ -6,6 +6,7 @@ so a PNML file gets the same semantic errors as a YAML one.
 
 from __future__ import annotations
 
+import contextlib
 import os
 from pathlib import Path
 
@@ -100,7 +101,8 @@ def write_text_atomic(path: Path, text: str) -> None:
         tmp.write_text(text, encoding="utf-8")
         os.replace(tmp, path)
     except OSError as exc:
-        tmp.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):  # the folder may not exist at all
+            tmp.unlink(missing_ok=True)
         raise OutputFileError(
             f"{path}: cannot write the file: {exc.strerror}; check that the folder exists"
             " and is writable"
