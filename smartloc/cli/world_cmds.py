@@ -259,8 +259,11 @@ def map_cmd(
     type=click.Path(dir_okay=False, path_type=Path),
     help="Write the schema to this file instead of standard output.",
 )
-def schema(output: Path | None) -> None:
+@format_option
+def schema(output: Path | None, fmt: str) -> None:
     """Print the JSON Schema of world files (point your editor's YAML plugin at it).
+
+    The schema itself is JSON in both formats; with -o, --format json reports what was written.
 
     \b
     Example:
@@ -268,10 +271,18 @@ def schema(output: Path | None) -> None:
     """
     import json
 
+    from smartloc.errors import OutputFileError
     from smartloc.sim.world import world_schema
 
     text = json.dumps(world_schema(), indent=2, sort_keys=True) + "\n"
     if output is None:
         click.echo(text, nl=False)
-    else:
+        return
+    try:
         output.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise OutputFileError(f"{output}: cannot write the schema: {exc.strerror}") from exc
+    if fmt == "json":
+        emit_json({"file": str(output), "bytes": len(text.encode("utf-8"))})
+    else:
+        out_console().print(f"wrote {output}", markup=False)
