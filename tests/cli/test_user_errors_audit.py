@@ -182,6 +182,14 @@ CASES = [
     _case("map-info-tab", "map info {d}/tab.yaml", "tab.yaml:17:1"),
     _case("map-info-wrong-type", "map info {d}/wrongtype.yaml", "wrongtype.yaml"),
     _case("schema-output-folder", "schema -o {d}/adir", "adir", "directory"),
+    # --- outputs whose folder cannot exist (its parent is a file)
+    # was broken: each of these was a NotADirectoryError traceback (exit 1).
+    _case("schema-output-under-a-file", "schema -o {d}/ok.tum/s.json", "ok.tum/s.json"),
+    _case("net-render-output-under-a-file", "net render " + str(NET) + " -o {d}/ok.tum/r.dot"),
+    _case("world-render-output-under-a-file", "world render corridor -o {d}/ok.tum/w.png"),
+    _case("sim-out-under-a-file", "sim corridor --steps 2 --out {d}/ok.tum/sim", "ok.tum/sim"),
+    # was broken: world schema had no --format, and a bad -o was a traceback.
+    _case("world-schema-output-under-a-file", "world schema -o {d}/ok.tum/s.json", "ok.tum"),
 ]
 
 
