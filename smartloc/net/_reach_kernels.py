@@ -27,6 +27,7 @@ __all__ = [
     "STATUS_MAX_STATES",
     "STATUS_OVERFLOW",
     "bfs_chunk",
+    "firing_tables",
     "rebuild_table",
     "token_stats",
     "unpack_rows",
@@ -93,6 +94,163 @@ def rebuild_table(keys: np.ndarray, n_states: int, table: np.ndarray) -> None:  
         table[idx, 0] = np.uint64(s + 1)
         for w in range(W):
             table[idx, w + 1] = keys[s, w]
+
+
+@njit(cache=True)
+def firing_tables(
+    need: np.ndarray,
+    inhibit: np.ndarray,
+    capacity: np.ndarray,
+    change: np.ndarray,
+    initial: np.ndarray,
+    word: np.ndarray,
+    shift: np.ndarray,
+    bits: np.ndarray,
+    n_words: int,
+    unbounded: int,
+) -> tuple[np.ndarray, ...]:  # pragma: no cover - compiled
+    """Every per-transition table :func:`bfs_chunk` reads, built in one pass over the arcs.
+
+    ``need``, ``inhibit`` and ``change`` are the ``(T, P)`` arrays of the compiled net,
+    ``capacity`` and ``initial`` its ``(P,)`` arrays (``unbounded`` marks no capacity),
+    ``word``, ``shift`` and ``bits`` the packed layout.
+
+    Returns:
+        ``(ushift, fmask, req_mask, zero_mask, always, trig_mask, trig_ptr, trig_tr,
+        need_ptr, need_place, need_val, inh_ptr, inh_place, inh_val, lim_ptr, lim_place,
+        lim_val, ovf_ptr, ovf_place, ovf_val, delta, initial_row)`` in the order and meaning
+        of :func:`bfs_chunk`'s parameters; ``initial_row`` is the packed initial marking.
+    """
+    n_tr, n_pl = need.shape
+    one = np.uint64(1)
+    ushift = np.empty(n_pl, dtype=np.uint64)
+    fmask = np.empty(n_pl, dtype=np.uint64)
+    field_max = np.empty(n_pl, dtype=np.int64)
+    for p in range(n_pl):
+        ushift[p] = np.uint64(shift[p])
+        fmask[p] = (one << np.uint64(bits[p])) - one
+        field_max[p] = np.int64(fmask[p])
+    req_mask = np.zeros((n_tr, n_words), dtype=np.uint64)
+    zero_mask = np.zeros((n_tr, n_words), dtype=np.uint64)
+    delta = np.zeros((n_tr, n_words), dtype=np.uint64)
+    trig_place = np.full(n_tr, -1, dtype=np.int64)
+    need_ptr = np.zeros(n_tr + 1, dtype=np.int64)
+    inh_ptr = np.zeros(n_tr + 1, dtype=np.int64)
+    lim_ptr = np.zeros(n_tr + 1, dtype=np.int64)
+    ovf_ptr = np.zeros(n_tr + 1, dtype=np.int64)
+    # Pass 1: the word masks, the deltas, the trigger place and the length of each arc list.
+    for t in range(n_tr):
+        for p in range(n_pl):
+            w = word[p]
+            n = need[t, p]
+            if n == 1 and bits[p] == 1:
+                req_mask[t, w] |= one << ushift[p]
+                if trig_place[t] < 0:
+                    trig_place[t] = p
+            elif n > 0:
+                need_ptr[t + 1] += 1
+            if inhibit[t, p] == 1:
+                zero_mask[t, w] |= fmask[p] << ushift[p]
+            elif inhibit[t, p] > 0:
+                inh_ptr[t + 1] += 1
+            c = change[t, p]
+            if c != 0:
+                # Two's-complement wrap-around makes a negative change a subtraction.
+                delta[t, w] += np.uint64(c) << ushift[p]
+            if c > 0:
+                ovf_ptr[t + 1] += 1
+                if capacity[p] != unbounded:
+                    lim_ptr[t + 1] += 1
+    for t in range(n_tr):
+        need_ptr[t + 1] += need_ptr[t]
+        inh_ptr[t + 1] += inh_ptr[t]
+        lim_ptr[t + 1] += lim_ptr[t]
+        ovf_ptr[t + 1] += ovf_ptr[t]
+    need_place = np.empty(need_ptr[n_tr], dtype=np.int64)
+    need_val = np.empty(need_ptr[n_tr], dtype=np.int64)
+    inh_place = np.empty(inh_ptr[n_tr], dtype=np.int64)
+    inh_val = np.empty(inh_ptr[n_tr], dtype=np.int64)
+    lim_place = np.empty(lim_ptr[n_tr], dtype=np.int64)
+    lim_val = np.empty(lim_ptr[n_tr], dtype=np.int64)
+    ovf_place = np.empty(ovf_ptr[n_tr], dtype=np.int64)
+    ovf_val = np.empty(ovf_ptr[n_tr], dtype=np.int64)
+    # Pass 2: the arc lists, in place order within each transition.
+    for t in range(n_tr):
+        kn, ki, kl, ko = need_ptr[t], inh_ptr[t], lim_ptr[t], ovf_ptr[t]
+        for p in range(n_pl):
+            n = need[t, p]
+            if n > 0 and not (n == 1 and bits[p] == 1):
+                need_place[kn] = p
+                need_val[kn] = n
+                kn += 1
+            h = inhibit[t, p]
+            if h > 1:
+                inh_place[ki] = p
+                inh_val[ki] = h
+                ki += 1
+            c = change[t, p]
+            if c > 0:
+                ovf_place[ko] = p
+                ovf_val[ko] = field_max[p] - c
+                ko += 1
+                if capacity[p] != unbounded:
+                    lim_place[kl] = p
+                    lim_val[kl] = capacity[p] - c
+                    kl += 1
+    # Candidate index: transitions by the bit of their trigger place, stable in their order.
+    n_bits = n_words * 64
+    trig_mask = np.zeros(n_words, dtype=np.uint64)
+    trig_ptr = np.zeros(n_bits + 1, dtype=np.int64)
+    n_always = 0
+    for t in range(n_tr):
+        p = trig_place[t]
+        if p < 0:
+            n_always += 1
+        else:
+            trig_ptr[64 * word[p] + shift[p] + 1] += 1
+            trig_mask[word[p]] |= one << ushift[p]
+    for g in range(n_bits):
+        trig_ptr[g + 1] += trig_ptr[g]
+    always = np.empty(n_always, dtype=np.int64)
+    trig_tr = np.empty(n_tr - n_always, dtype=np.int64)
+    fill = trig_ptr[:n_bits].copy()
+    k = 0
+    for t in range(n_tr):
+        p = trig_place[t]
+        if p < 0:
+            always[k] = t
+            k += 1
+        else:
+            g = 64 * word[p] + shift[p]
+            trig_tr[fill[g]] = t
+            fill[g] += 1
+    initial_row = np.zeros(n_words, dtype=np.uint64)
+    for p in range(n_pl):
+        initial_row[word[p]] |= np.uint64(initial[p]) << ushift[p]
+    return (
+        ushift,
+        fmask,
+        req_mask,
+        zero_mask,
+        always,
+        trig_mask,
+        trig_ptr,
+        trig_tr,
+        need_ptr,
+        need_place,
+        need_val,
+        inh_ptr,
+        inh_place,
+        inh_val,
+        lim_ptr,
+        lim_place,
+        lim_val,
+        ovf_ptr,
+        ovf_place,
+        ovf_val,
+        delta,
+        initial_row,
+    )
 
 
 @njit(cache=True)

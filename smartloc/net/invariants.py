@@ -26,6 +26,7 @@ __all__ = [
     "DEFAULT_MAX_ROWS",
     "Invariant",
     "incidence_matrix",
+    "p_invariant_matrix",
     "p_invariants",
     "structural_bounds",
     "t_invariants",
@@ -262,6 +263,25 @@ def _farkas(matrix: IntArray, max_rows: int, what: str) -> IntArray:
     return out
 
 
+def p_invariant_matrix(cnet: CompiledNet, *, max_rows: int = DEFAULT_MAX_ROWS) -> IntArray:
+    """The minimal semi-positive P-invariants as the rows of a ``(k, P)`` weight matrix.
+
+    The same invariants, in the same order, as :func:`p_invariants`, without building an
+    :class:`Invariant` per row (what a caller that only computes with the weights needs).
+
+    Args:
+        cnet: The compiled net.
+        max_rows: Tableau row limit, as for :func:`p_invariants`.
+
+    Returns:
+        ``(k, P)`` int64 weights, one row per invariant (``(0, 0)`` for a net without places).
+
+    Raises:
+        AnalysisLimitError: The tableau outgrew ``max_rows``.
+    """
+    return _farkas(incidence_matrix(cnet), max_rows, "P-invariants")
+
+
 def p_invariants(cnet: CompiledNet, *, max_rows: int = DEFAULT_MAX_ROWS) -> tuple[Invariant, ...]:
     """The minimal semi-positive P-invariants of the net.
 
@@ -276,7 +296,7 @@ def p_invariants(cnet: CompiledNet, *, max_rows: int = DEFAULT_MAX_ROWS) -> tupl
     Raises:
         AnalysisLimitError: The tableau outgrew ``max_rows``.
     """
-    rows = _farkas(incidence_matrix(cnet), max_rows, "P-invariants")
+    rows = p_invariant_matrix(cnet, max_rows=max_rows)
     initial = cnet.initial
     out = []
     for r in rows:

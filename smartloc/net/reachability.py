@@ -13,7 +13,12 @@ How it is fast:
   (which also proves the net bounded); a place with no known bound starts narrow and the
   exploration restarts with a wider field when a marking would not fit;
 - successor generation and duplicate removal run in one compiled numba loop with an
-  open-addressing hash table over the packed rows (:mod:`smartloc.net._reach_kernels`).
+  open-addressing hash table over the packed rows (:mod:`smartloc.net._reach_kernels`);
+- the per-call set-up is small, so a graph of a few hundred states costs about 0.1-0.2 ms:
+  the firing tables are built by one compiled pass over the arcs, the bounds from the
+  P-invariant matrix at once, and the buffers start sized for
+  :data:`DEFAULT_INITIAL_CAPACITY` states (fewer when the fields cannot tell more apart)
+  and double as the graph grows.
 
 Example:
     >>> from smartloc.net.model import Net
@@ -35,6 +40,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -45,6 +51,7 @@ from smartloc.net.compiled import UNBOUNDED, CompiledNet
 
 __all__ = [
     "DEFAULT_GROWTH_BITS",
+    "DEFAULT_INITIAL_CAPACITY",
     "PackedLayout",
     "ProgressInfo",
     "ReachabilityGraph",
@@ -54,6 +61,9 @@ __all__ = [
 
 #: Field width (bits) first given to a place with no known bound [G]; doubled on overflow.
 DEFAULT_GROWTH_BITS: int = 4
+
+#: States the exploration buffers are first sized for [G]; they double as the graph grows.
+DEFAULT_INITIAL_CAPACITY: int = 1024
 
 _MAX_FIELD_BITS = 63
 _MAX_STATES = 2**31 - 1
@@ -322,86 +332,77 @@ class ReachabilityGraph:
 def place_bounds(cnet: CompiledNet) -> IntArray:
     """Structural token bounds from P-invariants and capacities.
 
+    The bound of place ``p`` is the smallest ``floor((y . M0) / y_p)`` over the P-invariants
+    ``y`` covering ``p``, never more than its capacity, never less than its initial tokens
+    (the same numbers as :func:`smartloc.net.invariants.structural_bounds`, computed on the
+    invariant matrix at once).
+
     Args:
         cnet: The compiled net.
 
     Returns:
         ``(P,)`` bounds, :data:`~smartloc.net.compiled.UNBOUNDED` where none is known.
     """
-    from smartloc.net.invariants import p_invariants, structural_bounds
+    from smartloc.net.invariants import p_invariant_matrix
 
+    bounds: IntArray = np.maximum(cnet.capacity, cnet.initial)
     try:
-        invariants = p_invariants(cnet)
+        weights = p_invariant_matrix(cnet)
     except AnalysisLimitError:
-        invariants = ()
-    return structural_bounds(cnet, invariants)
+        return bounds
+    if weights.shape[0] == 0:
+        return bounds
+    constants = weights @ cnet.initial
+    covered = weights > 0
+    per_invariant = np.where(covered, constants[:, None] // np.maximum(weights, 1), UNBOUNDED)
+    out: IntArray = np.minimum(bounds, per_invariant.min(axis=0))
+    return out
 
 
-def _bits_for(bounds: IntArray) -> list[int]:
+def _bits_for(bounds: IntArray, initial: IntArray) -> list[int]:
+    """Field width per place: enough for its bound, or a growth width for an unknown bound.
+
+    A place without a known bound starts with :data:`DEFAULT_GROWTH_BITS`, or wider when its
+    initial tokens need it.
+    """
     out = []
-    for b in bounds:
+    for b, m0 in zip(bounds.tolist(), initial.tolist(), strict=True):
         if b == UNBOUNDED:
-            out.append(DEFAULT_GROWTH_BITS)
+            out.append(max(DEFAULT_GROWTH_BITS, int(m0).bit_length()))
         else:
             out.append(max(1, int(b).bit_length()))
     return out
 
 
-def _csr(matrix: IntArray, keep: npt.NDArray[np.bool_]) -> tuple[IntArray, IntArray, IntArray]:
-    rows, cols = np.nonzero(keep)
-    ptr = np.zeros(matrix.shape[0] + 1, dtype=np.int64)
-    np.cumsum(np.bincount(rows, minlength=matrix.shape[0]), out=ptr[1:])
-    return ptr, cols.astype(np.int64), matrix[rows, cols].astype(np.int64)
+class _FiringTables(NamedTuple):
+    """The per-transition tables of :func:`~smartloc.net._reach_kernels.bfs_chunk`.
 
-
-def _pack_columns(layout: PackedLayout, values: IntArray) -> U64Array:
-    """Pack ``(T, P)`` per-place values into ``(T, W)`` words, modulo 2**64.
-
-    Each value is shifted to its place's field and the fields of a word are added; negative
-    values wrap around (two's complement), which is what a packed delta needs.
+    Built by :func:`~smartloc.net._reach_kernels.firing_tables`; the fields are the kernel's
+    parameters in order (``ushift`` is its ``shift``), plus the packed initial marking.
     """
-    shifted = values.astype(np.int64).astype(np.uint64) << layout.shift.astype(np.uint64)
-    out = np.zeros((values.shape[0], layout.n_words), dtype=np.uint64)
-    for w in range(layout.n_words):
-        out[:, w] = shifted[:, layout.word == w].sum(axis=1, dtype=np.uint64)
-    return out
 
-
-def _masks(layout: PackedLayout, select: npt.NDArray[np.bool_], field: IntArray) -> U64Array:
-    """Per transition, the packed words with ``field[p]`` placed at every selected place."""
-    return _pack_columns(layout, np.where(select, field[None, :], 0))
-
-
-def _triggers(
-    layout: PackedLayout, by_bit: npt.NDArray[np.bool_]
-) -> tuple[IntArray, U64Array, IntArray, IntArray]:
-    """Index transitions by a trigger bit, so a state tests only its candidate transitions.
-
-    A transition that needs a token in a one-bit place is triggered by the first such place;
-    the others are always candidates (see ``bfs_chunk``).
-    """
-    n_bits = layout.n_words * _WORD_BITS
-    has = by_bit.any(axis=1)
-    if by_bit.shape[1]:
-        first = np.argmax(by_bit, axis=1)
-    else:
-        first = np.zeros(by_bit.shape[0], dtype=np.int64)
-    triggered = np.flatnonzero(has)
-    places = first[triggered]
-    bit = layout.word[places] * _WORD_BITS + layout.shift[places]
-    order = np.argsort(bit, kind="stable")
-    ptr = np.zeros(n_bits + 1, dtype=np.int64)
-    np.cumsum(np.bincount(bit, minlength=n_bits), out=ptr[1:])
-    trig_mask = np.zeros(layout.n_words, dtype=np.uint64)
-    for p in np.unique(places):
-        trig_mask[layout.word[p]] |= np.uint64(1) << np.uint64(layout.shift[p])
-    always = np.flatnonzero(~has).astype(np.int64)
-    return always, trig_mask, ptr, triggered[order].astype(np.int64)
-
-
-def _delta(cnet: CompiledNet, layout: PackedLayout) -> U64Array:
-    """Per transition, the packed constant that firing adds to a row (modulo 2**64)."""
-    return _pack_columns(layout, cnet.change)
+    ushift: npt.NDArray[Any]
+    fmask: npt.NDArray[Any]
+    req_mask: npt.NDArray[Any]
+    zero_mask: npt.NDArray[Any]
+    always: npt.NDArray[Any]
+    trig_mask: npt.NDArray[Any]
+    trig_ptr: npt.NDArray[Any]
+    trig_tr: npt.NDArray[Any]
+    need_ptr: npt.NDArray[Any]
+    need_place: npt.NDArray[Any]
+    need_val: npt.NDArray[Any]
+    inh_ptr: npt.NDArray[Any]
+    inh_place: npt.NDArray[Any]
+    inh_val: npt.NDArray[Any]
+    lim_ptr: npt.NDArray[Any]
+    lim_place: npt.NDArray[Any]
+    lim_val: npt.NDArray[Any]
+    ovf_ptr: npt.NDArray[Any]
+    ovf_place: npt.NDArray[Any]
+    ovf_val: npt.NDArray[Any]
+    delta: npt.NDArray[Any]
+    initial_row: npt.NDArray[Any]
 
 
 @dataclass
@@ -416,18 +417,24 @@ class _Buffers:
 
     @classmethod
     def start(cls, initial: U64Array, state_cap: int, edge_cap: int) -> _Buffers:
-        keys = np.zeros((state_cap, initial.shape[0]), dtype=np.uint64)
+        """Buffers for ``state_cap`` states and ``edge_cap`` edges, holding the initial row.
+
+        Only the hash table must start zeroed (0 is a free slot); the other arrays are
+        written before they are read.
+        """
+        keys = np.empty((state_cap, initial.shape[0]), dtype=np.uint64)
         keys[0] = initial
         table = np.zeros((_pow2(4 * state_cap), initial.shape[0] + 1), dtype=np.uint64)
         kern.rebuild_table(keys, 1, table)
-        parent = np.full(state_cap, -1, dtype=np.int64)
+        parent = np.empty(state_cap, dtype=np.int64)
+        parent[0] = -1
         return cls(
             keys,
             table,
             parent,
-            np.zeros(edge_cap, dtype=np.int32),
-            np.zeros(edge_cap, dtype=np.int32),
-            np.zeros(edge_cap, dtype=np.int32),
+            np.empty(edge_cap, dtype=np.int32),
+            np.empty(edge_cap, dtype=np.int32),
+            np.empty(edge_cap, dtype=np.int32),
             np.array([1, 0, 0, -1], dtype=np.int64),
         )
 
@@ -464,6 +471,7 @@ def explore(
     progress: Callable[[ProgressInfo], None] | None = None,
     bounds: Sequence[int] | IntArray | None = None,
     check_bounded: bool = True,
+    initial_capacity: int = DEFAULT_INITIAL_CAPACITY,
 ) -> ReachabilityGraph:
     """Build the reachability graph of the plain P/T net by breadth-first search.
 
@@ -476,6 +484,9 @@ def explore(
             P-invariants, capacities and Karp-Miller when ``None``.
         check_bounded: When places have no structural bound, run Karp-Miller first and
             raise :class:`~smartloc.errors.UnboundedNetError` on an unbounded net.
+        initial_capacity: States the buffers and the hash table are first sized for
+            (count); they double whenever they fill, so this only trades a few regrowths
+            on big graphs against zeroing memory a small graph never uses.
 
     Returns:
         The graph; ``complete`` tells whether every reachable marking was found.
@@ -484,21 +495,23 @@ def explore(
         UnboundedNetError: Karp-Miller proved the net unbounded (names the places and a
             firing sequence pumping each).
         AnalysisLimitError: A place without a known bound outgrew 63 bits.
-        ValueError: ``max_states`` is less than 1.
+        ValueError: ``max_states`` or ``initial_capacity`` is less than 1.
     """
     start = time.perf_counter()
     if max_states is not None and max_states < 1:
         raise ValueError(f"max_states must be at least 1, got {max_states}")
+    if initial_capacity < 1:
+        raise ValueError(f"initial_capacity must be at least 1, got {initial_capacity}")
     if bounds is None:
         b = place_bounds(cnet)
         if check_bounded and np.any(b == UNBOUNDED):
             b = _bounds_from_coverability(cnet, b, time_budget)
     else:
         b = np.maximum(np.asarray(bounds, dtype=np.int64), cnet.initial)
-    bits = _bits_for(b)
+    bits = _bits_for(b, cnet.initial)
     while True:
         layout = PackedLayout.from_bits(bits)
-        result = _run(cnet, layout, max_states, time_budget, progress, start)
+        result = _run(cnet, layout, max_states, time_budget, progress, start, initial_capacity)
         if isinstance(result, ReachabilityGraph):
             return result
         place = result
@@ -534,28 +547,30 @@ def _run(
     time_budget: float | None,
     progress: Callable[[ProgressInfo], None] | None,
     start: float,
+    initial_capacity: int,
 ) -> ReachabilityGraph | int:
     """One exploration with a fixed layout; returns the overflowing place on overflow."""
     n_tr = cnet.n_transitions
-    one_bit = (layout.bits == 1)[None, :]
-    by_bit = (cnet.need == 1) & one_bit  # tested by req_mask
-    by_zero = cnet.inhibit == 1  # tested by zero_mask
-    req_mask = _masks(layout, by_bit, layout.field_max * 0 + 1)
-    zero_mask = _masks(layout, by_zero, layout.field_max)
-    always, trig_mask, trig_ptr, trig_tr = _triggers(layout, by_bit)
-    need_ptr, need_place, need_val = _csr(cnet.need, (cnet.need > 0) & ~by_bit)
-    inh_ptr, inh_place, inh_val = _csr(cnet.inhibit, (cnet.inhibit > 0) & ~by_zero)
-    finite = (cnet.capacity != UNBOUNDED)[None, :]
-    grows = cnet.change > 0
-    cap_limit = np.where(finite, cnet.capacity[None, :], 0) - cnet.change
-    lim_ptr, lim_place, lim_val = _csr(cap_limit, grows & finite)
-    ovf_limit = layout.field_max[None, :] - cnet.change
-    ovf_ptr, ovf_place, ovf_val = _csr(ovf_limit, grows)
-    delta = _delta(cnet, layout)
+    tables = kern.firing_tables(
+        cnet.need,
+        cnet.inhibit,
+        cnet.capacity,
+        cnet.change,
+        cnet.initial,
+        layout.word,
+        layout.shift,
+        layout.bits,
+        layout.n_words,
+        UNBOUNDED,
+    )
+    ft = _FiringTables(*tables)
     # Edge arrays hold state numbers as int32: never more states than that.
     cap_states = min(max_states or _MAX_STATES, _MAX_STATES)
-    first_cap = int(min(cap_states + n_tr, 1 << 14))
-    buf = _Buffers.start(layout.pack(cnet.initial), first_cap, max(16, first_cap * 4))
+    # No net has more states than its fields can tell apart: 2 ** (total bits).
+    total_bits = int(layout.bits.sum())
+    distinct = 1 << total_bits if total_bits < _WORD_BITS - 2 else _MAX_STATES
+    first_cap = min(cap_states, distinct, initial_capacity) + n_tr
+    buf = _Buffers.start(ft.initial_row, first_cap, first_cap * max(1, min(n_tr, 4)))
     chunk = 1024
     last_report = start
     stop_reason: str | None = None
@@ -570,27 +585,27 @@ def _run(
             buf.edge_tr,
             buf.counters,
             layout.word,
-            layout.shift.astype(np.uint64),
-            layout.field_max.astype(np.uint64),
-            req_mask,
-            zero_mask,
-            always,
-            trig_mask,
-            trig_ptr,
-            trig_tr,
-            need_ptr,
-            need_place,
-            need_val,
-            inh_ptr,
-            inh_place,
-            inh_val,
-            lim_ptr,
-            lim_place,
-            lim_val,
-            ovf_ptr,
-            ovf_place,
-            ovf_val,
-            delta,
+            ft.ushift,
+            ft.fmask,
+            ft.req_mask,
+            ft.zero_mask,
+            ft.always,
+            ft.trig_mask,
+            ft.trig_ptr,
+            ft.trig_tr,
+            ft.need_ptr,
+            ft.need_place,
+            ft.need_val,
+            ft.inh_ptr,
+            ft.inh_place,
+            ft.inh_val,
+            ft.lim_ptr,
+            ft.lim_place,
+            ft.lim_val,
+            ft.ovf_ptr,
+            ft.ovf_place,
+            ft.ovf_val,
+            ft.delta,
             cap_states,
             int(buf.counters[1]) + chunk,
         )

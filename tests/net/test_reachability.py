@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, event, given, settings
 from smartloc.errors import UnboundedNetError
 from smartloc.net import engine
 from smartloc.net.compiled import CompiledNet
-from smartloc.net.reachability import PackedLayout, ProgressInfo, explore
+from smartloc.net.reachability import PackedLayout, ProgressInfo, explore, place_bounds
 from tests.net.reach_helpers import (
     engine_graph,
     graph_sets,
@@ -226,3 +226,47 @@ def test_multi_word_rows_match_the_engine(cnet: CompiledNet) -> None:
     states, edges = graph_sets(g)
     assert states == ref_states
     assert sorted(edges) == sorted(ref_edges)
+
+
+def test_a_place_without_bound_gets_a_field_wide_enough_for_its_initial_tokens() -> None:
+    # 'a' starts with 100 tokens and has no structural bound ('u' pumps 'b'); without the
+    # Karp-Miller check its field must still hold 100, or the initial row would be corrupt.
+    cnet = make_net(
+        [{"id": "a", "tokens": 100}, {"id": "b"}],
+        [
+            {"id": "t", "in": ["a"], "out": ["b"]},
+            {"id": "u", "in": ["b"], "out": ["a", "b"]},
+        ],
+    )
+    g = explore(cnet, check_bounded=False, max_states=5)
+    assert g.markings[0].tolist() == [100, 0]
+    assert int(g.layout.bits[0]) == 7
+    for s, t, d in zip(g.edge_src, g.edge_transition, g.edge_dst, strict=True):
+        fired = engine.fire(cnet, g.marking(int(s)).tolist(), int(t))
+        assert list(fired) == g.marking(int(d)).tolist()
+
+
+def test_initial_capacity_must_be_positive() -> None:
+    with pytest.raises(ValueError, match="initial_capacity"):
+        explore(ring(3), initial_capacity=0)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(random_nets())
+def test_place_bounds_equal_the_invariant_structural_bounds(cnet: CompiledNet) -> None:
+    from smartloc.net.invariants import structural_bounds
+
+    assert place_bounds(cnet).tolist() == structural_bounds(cnet).tolist()
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(random_nets())
+def test_buffers_grown_from_one_state_give_the_same_graph(cnet: CompiledNet) -> None:
+    # Every buffer and the hash table start for one state and regrow many times; the graph
+    # (states in discovery order, edges, parents) must not depend on it.
+    small = explore(cnet, initial_capacity=1)
+    default = explore(cnet)
+    assert np.array_equal(small.packed, default.packed)
+    assert np.array_equal(small.edge_dst, default.edge_dst)
+    assert np.array_equal(small.edge_transition, default.edge_transition)
+    assert np.array_equal(small.parent_edge, default.parent_edge)
