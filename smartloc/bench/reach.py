@@ -1,12 +1,16 @@
 """``smartloc bench reach``: reachability-graph speed on MCC models, side by side with SNAKES.
 
-For each model the whole :func:`~smartloc.net.reachability.explore` call is timed (structural
-bounds from P-invariants, packing, the numba BFS, trimming the arrays), after one untimed
-warm-up that loads the compiled kernels; the state and edge counts are checked against the
-contest's oracle (``expected.csv``). SNAKES's ``StateGraph`` builds the same graphs for the
-models it finishes in reasonable time, and the ratio of the two wall-clock times is reported.
-The exploration is single-threaded (one core); the peak resident memory of the benchmark
-process is reported as an upper bound of the exploration's memory.
+For each model the whole :func:`~smartloc.net.reachability.explore` call is timed on a
+compiled net (structural bounds from P-invariants, the firing tables, the numba BFS, trimming
+the arrays; nothing is cached between calls); the state and edge counts are checked against
+the contest's oracle (``expected.csv``). SNAKES's ``StateGraph`` builds the same graphs for
+the models it finishes in reasonable time. Both sides are timed the same way: one untimed
+warm-up of each in the process (smartloc: loading the compiled kernels; SNAKES: a first
+build), then ``repeat`` timed runs per model, of which the median and the minimum are
+reported; the ratio is SNAKES's median over smartloc's. Neither side's net conversion
+(``compile_net``, ``to_snakes``) is timed. The exploration is single-threaded (one core); the
+peak resident memory of the benchmark process is reported as an upper bound of the
+exploration's memory.
 """
 
 from __future__ import annotations
@@ -106,6 +110,26 @@ def _time_model(cnet: Any, repeat: int) -> tuple[list[float], list[float], Any]:
     return wall, cpu, graph
 
 
+def _time_snakes(net: Any, repeat: int) -> tuple[list[float], list[float], int]:
+    """``repeat`` timed ``StateGraph(...).build()`` runs on one converted net."""
+    from snakes.nets import StateGraph
+
+    from smartloc.net.snakes_bridge import to_snakes
+
+    wall, cpu = [], []
+    n_states = 0
+    for _ in range(repeat):
+        snet = to_snakes(net)  # a fresh net each run: StateGraph fires on it
+        t0, c0 = time.perf_counter(), time.process_time()
+        sg = StateGraph(snet)
+        sg.build()
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+        n_states = len(sg)
+        del sg
+    return wall, cpu, n_states
+
+
 def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
     """Run the benchmark.
 
@@ -120,7 +144,6 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
     """
     from smartloc.net.compiled import compile_net
     from smartloc.net.reachability import explore
-    from smartloc.net.snakes_bridge import to_snakes
 
     expected = _expected(options.pnml_dir)
     t0 = time.perf_counter()
@@ -129,6 +152,11 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
     )
     explore(compile_net(warm), max_states=1000)
     warmup_s = time.perf_counter() - t0
+    snakes_warmup_s = None
+    if options.snakes_models:
+        t0 = time.perf_counter()
+        _time_snakes(warm, 1)
+        snakes_warmup_s = round(time.perf_counter() - t0, 3)
 
     models: dict[str, Any] = {}
     ours: dict[str, float] = {}
@@ -164,26 +192,32 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
             "bytes_per_edge": round(edge_bytes / max(1, graph.n_edges), 2),
             "graph_mb": round((stored + edge_bytes) / 2**20, 2),
             "repeat": options.repeat,
+            "seconds_samples": [round(x, 6) for x in wall],
         }
         del graph
 
     snakes: dict[str, Any] = {}
     for model in options.snakes_models:
-        from snakes.nets import StateGraph
-
-        net = _load(options.pnml_dir, model)
-        t1 = time.perf_counter()
-        sg = StateGraph(to_snakes(net))
-        sg.build()
-        snakes_s = time.perf_counter() - t1
-        n = len(sg)
+        wall, cpu, n = _time_snakes(_load(options.pnml_dir, model), options.repeat)
+        snakes_s = float(np.median(wall))
+        snakes_min = min(wall)
+        snakes_cpu = float(np.median(cpu))
+        mine = models[model]
         snakes[model] = {
             "states": n,
             "snakes_seconds": round(snakes_s, 4),
+            "snakes_seconds_min": round(snakes_min, 4),
+            "snakes_cpu_seconds": round(snakes_cpu, 4),
             "snakes_states_per_s": round(n / snakes_s, 1),
+            "snakes_seconds_samples": [round(x, 4) for x in wall],
             "smartloc_seconds": round(ours[model], 6),
+            "smartloc_seconds_min": mine["seconds_min"],
+            "smartloc_cpu_seconds": mine["cpu_seconds_median"],
             "ratio": round(snakes_s / ours[model], 1),
-            "same_states": n == models[model]["states"],
+            "ratio_min": round(snakes_min / max(mine["seconds_min"], 1e-9), 1),
+            "ratio_cpu": round(snakes_cpu / max(mine["cpu_seconds_median"], 1e-9), 1),
+            "repeat": options.repeat,
+            "same_states": n == mine["states"],
         }
 
     peak_mb = _peak_rss_mb()
@@ -201,8 +235,11 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
         bars["peak_rss_mb"] = round(peak_mb, 1)
         bars["memory_ok"] = peak_mb < BAR_MEMORY_MB
     for model, s in snakes.items():
+        # Judged on both clocks: a loaded machine stretches SNAKES's long build more often
+        # than smartloc's short one, which flatters the wall-clock ratio alone.
         bars[f"snakes_ratio_{model}"] = s["ratio"]
-        bars[f"snakes_ratio_{model}_ok"] = s["ratio"] >= BAR_SNAKES_RATIO
+        bars[f"snakes_ratio_cpu_{model}"] = s["ratio_cpu"]
+        bars[f"snakes_ratio_{model}_ok"] = min(s["ratio"], s["ratio_cpu"]) >= BAR_SNAKES_RATIO
     bars["exact_ok"] = all(m["exact"] is not False for m in models.values()) and all(
         s["same_states"] for s in snakes.values()
     )
@@ -211,6 +248,7 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
         "snakes": snakes,
         "bars": bars,
         "warmup_seconds": round(warmup_s, 3),
+        "snakes_warmup_seconds": snakes_warmup_s,
         "peak_rss_mb": round(peak_mb, 1),
     }
     params = {
@@ -223,11 +261,18 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
         "threads": 1,
     }
     notes = [
-        "seconds: whole explore() call (P-invariant bounds, packing, BFS), median of repeat;"
-        " cpu_seconds: the process's CPU time over the same call (single-threaded)",
+        "seconds: whole explore() call on a compiled net (P-invariant bounds, firing tables,"
+        " BFS, trimming; nothing cached between calls), median of repeat (min and every"
+        " sample beside); cpu_seconds: the process's CPU time over the same call"
+        " (single-threaded)",
+        "both sides timed alike: one untimed warm-up each (smartloc loads its compiled"
+        " kernels, SNAKES builds a first graph), then repeat timed runs per model; neither"
+        " net conversion (compile_net, to_snakes) is timed",
         "the speed bars are judged on CPU time, which a shared, loaded machine does not"
         " inflate; wall-clock figures are reported beside them",
-        "ratio: SNAKES StateGraph build time / smartloc explore() time on the same model",
+        "ratio: median SNAKES StateGraph build time / median smartloc explore() time on the"
+        " same model; ratio_min: the same with the fastest runs; ratio_cpu: with median CPU"
+        " times; the bar needs both ratio and ratio_cpu",
         f"bars: >= {BAR_PHILOSOPHERS_STATES_PER_S:,.0f} states/s on Philosophers-PT-000010,"
         f" SharedMemory-PT-000010 in < {BAR_SHAREDMEMORY_SECONDS:.0f} s within"
         f" {BAR_MEMORY_MB:.0f} MB, >= {BAR_SNAKES_RATIO:.0f} x SNAKES",
@@ -261,7 +306,8 @@ def _print_table(result: dict[str, Any]) -> None:
     for name, s in result["results"]["snakes"].items():
         console.print(
             f"SNAKES {name}: {s['snakes_seconds']:.3f} s ({s['snakes_states_per_s']:,.0f}"
-            f" states/s), smartloc {s['smartloc_seconds']:.4f} s: x{s['ratio']:,.0f}",
+            f" states/s), smartloc {s['smartloc_seconds']:.5f} s: x{s['ratio']:,.0f}"
+            f" (medians of {s['repeat']}; fastest runs x{s['ratio_min']:,.0f})",
             markup=False,
             highlight=False,
         )

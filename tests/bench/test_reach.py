@@ -37,8 +37,17 @@ def test_small_run_checks_counts_against_the_oracle_and_snakes() -> None:
     assert models["Eratosthenes-PT-010"]["states"] == 32
     snakes = result["results"]["snakes"]["ERK-PT-000001"]
     assert snakes["states"] == 13 and snakes["same_states"] is True and snakes["ratio"] > 0
+    # Both sides are timed alike: the same number of runs, median and minimum of each.
+    assert snakes["repeat"] == erk["repeat"] == 1
+    assert len(snakes["snakes_seconds_samples"]) == len(erk["seconds_samples"]) == 1
+    assert snakes["snakes_seconds_min"] <= snakes["snakes_seconds"]
+    assert snakes["ratio_cpu"] > 0 and snakes["ratio_min"] > 0
+    assert snakes["smartloc_seconds"] == erk["seconds_median"]
+    assert result["results"]["snakes_warmup_seconds"] is not None
     bars = result["results"]["bars"]
     assert bars["exact_ok"] is True
+    ok = min(snakes["ratio"], snakes["ratio_cpu"]) >= 300
+    assert bars["snakes_ratio_ERK-PT-000001_ok"] is ok
     # The bars are only judged on the models they are about.
     assert "philosophers10_ok" not in bars and "sharedmemory10_ok" not in bars
 
