@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -26,6 +27,11 @@ def _parse_pose(ctx: click.Context, param: click.Parameter, value: str | None) -
     if len(pose) != 3:
         raise click.BadParameter(
             f"expected x,y,theta (metres, metres, radians), got {value!r}", param=param
+        )
+    if not all(math.isfinite(v) for v in pose):
+        raise click.BadParameter(
+            f"x, y and theta must be finite numbers (metres, metres, radians), got {value!r}",
+            param=param,
         )
     return pose
 
