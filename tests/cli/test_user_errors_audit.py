@@ -175,6 +175,11 @@ CASES = [
         "replay {d}/carmen_bad.log --initial-pose a,b,c",
         "--initial-pose",
     ),
+    # was broken: a NaN or infinite start pose was accepted (every cycle a localizer fault).
+    _case(
+        "replay-pose-nan", "replay {d}/carmen_bad.log --initial-pose nan,0,0", "finite", "nan,0,0"
+    ),
+    _case("replay-pose-inf", "replay {d}/carmen_bad.log --initial-pose 1,2,inf", "finite"),
     _case("replay-negative-max-scans", "replay {d}/carmen_bad.log --max-scans -1", "--max-scans"),
     _case("map-build-negative-max-scans", "map build {d}/carmen_bad.log --max-scans -1", "-1"),
     _case("replay-missing-log", "replay {d}/absent.log", "absent.log", "file not found"),
