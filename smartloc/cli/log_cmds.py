@@ -99,8 +99,14 @@ def _print_summary(s: dict[str, Any]) -> None:
 )
 @click.option("--force", is_flag=True, help="Overwrite OUTPUT if it exists.")
 @_topic_options
+@format_option
 def odometry(
-    log_file: Path, output: Path, force: bool, scan_topic: str | None, odom_topic: str | None
+    log_file: Path,
+    output: Path,
+    force: bool,
+    scan_topic: str | None,
+    odom_topic: str | None,
+    fmt: str,
 ) -> None:
     """Write the odometry pose of every scan of LOG_FILE as a TUM trajectory.
 
@@ -126,7 +132,10 @@ def odometry(
         [s.odometry for s in scans if s.odometry is not None],
         comment=f"odometry of the scans of {log_file.name}",
     )
-    out_console().print(f"wrote {len(scans)} poses to {output}")
+    if fmt == "json":
+        emit_json({"file": str(output), "poses": len(scans), "log": str(log_file)})
+    else:
+        out_console().print(f"wrote {len(scans)} poses to {output}")
 
 
 @log.command("to-rosbag")
