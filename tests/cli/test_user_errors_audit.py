@@ -192,6 +192,9 @@ CASES = [
     _case("schema-output-under-a-file", "schema -o {d}/ok.tum/s.json", "ok.tum/s.json"),
     _case("net-render-output-under-a-file", "net render " + str(NET) + " -o {d}/ok.tum/r.dot"),
     _case("world-render-output-under-a-file", "world render corridor -o {d}/ok.tum/w.png"),
+    # was broken: log odometry had no --format, and a bad -o was a traceback.
+    _case("log-odometry-output-under-a-file", "log odometry {d}/carmen_bad.log -o {d}/ok.tum/o"),
+    _case("log-odometry-missing", "log odometry {d}/absent.log -o {d}/o.tum", "absent.log"),
     _case("sim-out-under-a-file", "sim corridor --steps 2 --out {d}/ok.tum/sim", "ok.tum/sim"),
     # was broken: world schema had no --format, and a bad -o was a traceback.
     _case("world-schema-output-under-a-file", "world schema -o {d}/ok.tum/s.json", "ok.tum"),
