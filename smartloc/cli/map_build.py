@@ -9,7 +9,7 @@ from typing import Any
 import click
 import numpy as np
 
-from smartloc.cli._common import emit_json, format_option, out_console
+from smartloc.cli._common import emit_json, err_console, format_option, out_console
 from smartloc.errors import OutputFileError
 
 __all__ = ["build"]
@@ -126,13 +126,13 @@ def build(
     from smartloc.maps.image_map import render_grid, write_image
     from smartloc.maps.ros_map import write_ros_map
 
-    out_dir.mkdir(parents=True, exist_ok=True)
     existing = [name for name in _OUTPUTS if (out_dir / name).exists()]
     if existing and not force:
         raise OutputFileError(
             f"{out_dir} already holds {', '.join(existing)}; pass --force to overwrite"
         )
-    log = read_log(log_file)
+    log = read_log(log_file)  # before the folder is made: a bad log leaves nothing behind
+    out_dir.mkdir(parents=True, exist_ok=True)
     scans = log.scans[:max_scans] if max_scans else log.scans
     if poses_file is not None:
         scans = _at_known_poses(scans, poses_file)
@@ -158,7 +158,13 @@ def build(
     with (out_dir / "registration.jsonl").open("w", encoding="utf-8") as fh:
         for outcome in builder.outcomes:
             fh.write(json.dumps(outcome.to_dict()) + "\n")
-    summary = {"log": str(log_file), "out": str(out_dir), **builder.summary(), **_grid_info(grid)}
+    summary = {
+        "log": str(log_file),
+        "out": str(out_dir),
+        **builder.summary(),
+        **_grid_info(grid),
+        "log_issues": log.issues.to_dict(),
+    }
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if fmt == "json":
         emit_json(summary)
@@ -169,6 +175,13 @@ def build(
         f" {summary['feature_matching_scans']};"
         f" map {grid.width}x{grid.height} cells at {grid.resolution} m -> {out_dir}/"
     )
+    for reason, count in log.issues.skipped.items():
+        err_console().print(
+            f"warning: {log_file}: skipped {count} malformed line{'s' if count != 1 else ''}"
+            f" ({reason}, first at line {log.issues.first_line[reason]}); see"
+            f" `smartloc log info --strict {log_file}`",
+            markup=False,
+        )
 
 
 def _at_known_poses(scans: Any, poses_file: Path) -> Any:
