@@ -275,3 +275,25 @@ def test_a_usage_error_without_json_stays_click_text_on_stderr() -> None:
     assert result.stdout == ""
     assert "Invalid value for '--max-scans'" in result.stderr
     assert "Usage:" in result.stderr
+
+
+def test_map_build_reports_the_log_lines_it_skipped(inputs: Path, tmp_path: Path) -> None:
+    """Was broken: map build dropped malformed log lines without a word (never data lost)."""
+    log = str(inputs / "carmen_bad.log")
+    args = ["map", "build", log, "--no-register", "--quiet", "--out", str(tmp_path / "m")]
+    result = CliRunner().invoke(main, [*args, "--format", "json"])
+    assert result.exit_code == 0, result.output
+    issues = json.loads(result.stdout)["log_issues"]
+    assert issues["skipped_lines"] == {"truncated line": 1}
+    assert issues["first_line"] == {"truncated line": 4}
+    text = CliRunner().invoke(main, [*args, "--force"])
+    assert text.exit_code == 0
+    assert "skipped 1 malformed line (truncated line, first at line 4)" in text.stderr
+
+
+def test_map_build_on_a_missing_log_leaves_no_output_folder(tmp_path: Path) -> None:
+    out = tmp_path / "never"
+    args = ["map", "build", str(tmp_path / "absent.log"), "--out", str(out)]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2
+    assert not out.exists()
