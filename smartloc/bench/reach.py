@@ -110,16 +110,35 @@ def _time_model(cnet: Any, repeat: int) -> tuple[list[float], list[float], Any]:
     return wall, cpu, graph
 
 
-def _time_snakes(net: Any, repeat: int) -> tuple[list[float], list[float], int]:
-    """``repeat`` timed ``StateGraph(...).build()`` runs on one converted net."""
+def _time_compile(net: Any, repeat: int) -> list[float]:
+    """``repeat`` timed ``compile_net`` calls (reported, not part of the explore timing)."""
+    from smartloc.net.compiled import compile_net
+
+    wall = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        compile_net(net)
+        wall.append(time.perf_counter() - t0)
+    return wall
+
+
+def _time_snakes(net: Any, repeat: int) -> tuple[list[float], list[float], list[float], int]:
+    """``repeat`` timed ``StateGraph(...).build()`` runs on one converted net.
+
+    Returns:
+        ``(wall, cpu, to_snakes wall, states)``: per-run seconds of the build (wall-clock and
+        CPU), of the conversion before it, and the number of states.
+    """
     from snakes.nets import StateGraph
 
     from smartloc.net.snakes_bridge import to_snakes
 
-    wall, cpu = [], []
+    wall, cpu, convert = [], [], []
     n_states = 0
     for _ in range(repeat):
+        t0 = time.perf_counter()
         snet = to_snakes(net)  # a fresh net each run: StateGraph fires on it
+        convert.append(time.perf_counter() - t0)
         t0, c0 = time.perf_counter(), time.process_time()
         sg = StateGraph(snet)
         sg.build()
@@ -127,7 +146,7 @@ def _time_snakes(net: Any, repeat: int) -> tuple[list[float], list[float], int]:
         cpu.append(time.process_time() - c0)
         n_states = len(sg)
         del sg
-    return wall, cpu, n_states
+    return wall, cpu, convert, n_states
 
 
 def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
@@ -161,7 +180,9 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
     models: dict[str, Any] = {}
     ours: dict[str, float] = {}
     for model in dict.fromkeys([*options.models, *options.snakes_models]):
-        cnet = compile_net(_load(options.pnml_dir, model))
+        net = _load(options.pnml_dir, model)
+        compile_s = float(np.median(_time_compile(net, options.repeat)))
+        cnet = compile_net(net)
         wall, cpu, graph = _time_model(cnet, options.repeat)
         stats = stats_from_samples(wall)
         seconds = stats.median_us * 1e-6
@@ -193,12 +214,14 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
             "graph_mb": round((stored + edge_bytes) / 2**20, 2),
             "repeat": options.repeat,
             "seconds_samples": [round(x, 6) for x in wall],
+            "compile_seconds_median": round(compile_s, 6),
         }
         del graph
 
     snakes: dict[str, Any] = {}
     for model in options.snakes_models:
-        wall, cpu, n = _time_snakes(_load(options.pnml_dir, model), options.repeat)
+        wall, cpu, convert, n = _time_snakes(_load(options.pnml_dir, model), options.repeat)
+        convert_s = float(np.median(convert))
         snakes_s = float(np.median(wall))
         snakes_min = min(wall)
         snakes_cpu = float(np.median(cpu))
@@ -216,6 +239,10 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
             "ratio": round(snakes_s / ours[model], 1),
             "ratio_min": round(snakes_min / max(mine["seconds_min"], 1e-9), 1),
             "ratio_cpu": round(snakes_cpu / max(mine["cpu_seconds_median"], 1e-9), 1),
+            "to_snakes_seconds": round(convert_s, 6),
+            "ratio_with_conversion": round(
+                (snakes_s + convert_s) / (ours[model] + mine["compile_seconds_median"]), 1
+            ),
             "repeat": options.repeat,
             "same_states": n == mine["states"],
         }
@@ -272,7 +299,8 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
         " inflate; wall-clock figures are reported beside them",
         "ratio: median SNAKES StateGraph build time / median smartloc explore() time on the"
         " same model; ratio_min: the same with the fastest runs; ratio_cpu: with median CPU"
-        " times; the bar needs both ratio and ratio_cpu",
+        " times; the bar needs both ratio and ratio_cpu; ratio_with_conversion adds each"
+        " side's net conversion (to_snakes, compile_net; medians) to its time",
         f"bars: >= {BAR_PHILOSOPHERS_STATES_PER_S:,.0f} states/s on Philosophers-PT-000010,"
         f" SharedMemory-PT-000010 in < {BAR_SHAREDMEMORY_SECONDS:.0f} s within"
         f" {BAR_MEMORY_MB:.0f} MB, >= {BAR_SNAKES_RATIO:.0f} x SNAKES",

@@ -42,6 +42,13 @@ def test_small_run_checks_counts_against_the_oracle_and_snakes() -> None:
     assert len(snakes["snakes_seconds_samples"]) == len(erk["seconds_samples"]) == 1
     assert snakes["snakes_seconds_min"] <= snakes["snakes_seconds"]
     assert snakes["ratio_cpu"] > 0 and snakes["ratio_min"] > 0
+    # The conversions are timed apart and reported, so an inclusive ratio can be read too.
+    assert erk["compile_seconds_median"] > 0 and snakes["to_snakes_seconds"] > 0
+    inclusive = (snakes["snakes_seconds"] + snakes["to_snakes_seconds"]) / (
+        erk["seconds_median"] + erk["compile_seconds_median"]
+    )
+    # (within the rounding of the four reported times)
+    assert abs(snakes["ratio_with_conversion"] - inclusive) <= 0.1 * inclusive
     assert snakes["smartloc_seconds"] == erk["seconds_median"]
     assert result["results"]["snakes_warmup_seconds"] is not None
     bars = result["results"]["bars"]
