@@ -44,8 +44,18 @@ def load_map(
         origin: World pose of a plain image's lower-left corner.
 
     Raises:
-        MapFileError: The file is invalid, or an image was given without a resolution.
+        MapFileError: The file is missing, a folder or invalid, or an image was given without
+            a resolution.
     """
+    p = Path(path)
+    if p.is_dir():
+        raise MapFileError.single(
+            "is a folder, not a map file",
+            file=str(path),
+            hint="give the map's .yaml, .dat or image",
+        )
+    if not p.exists():
+        raise MapFileError.single("map file not found", file=str(path), hint="check the path")
     kind = map_format(path)
     if kind == "ros":
         from smartloc.maps.ros_map import read_ros_map
