@@ -97,6 +97,14 @@ class MonteCarloLocalizer:
             raise PluginError("plugin 'mcl': the map has no free cell to place samples in")
         self._free_cells = free
         self._hough = HoughOptions()
+        if options.injection_candidates > 1 and options.sensor_model != "likelihood_field":
+            raise PluginError(
+                "plugin 'mcl': injection_candidates > 1 scores the candidates on the likelihood "
+                "field; set sensor_model: likelihood_field or injection_candidates: 1"
+            )
+        self._last_scan: tuple[FloatArray, FloatArray, FloatArray] | None = None
+        self._augmented = options.alpha_slow > 0 and options.alpha_fast > 0
+        self._w_started = False
         self._w_slow = 0.0
         self._w_fast = 0.0
         self._figures: dict[str, float] = {}
@@ -132,6 +140,28 @@ class MonteCarloLocalizer:
         xy = self.grid.grid_to_world(uv)
         theta = self.rng.uniform(-math.pi, math.pi, n)
         return np.column_stack([xy, theta])
+
+    def injected_samples(self, n: int) -> FloatArray:
+        """``n`` new samples for injection: uniform, or the best-matching of more candidates.
+
+        With ``injection_candidates`` k > 1 (likelihood field), ``k n`` uniform candidates are
+        scored against the latest scan, tempered by ``global_tempering``, and ``n`` of them
+        drawn by low-variance resampling in proportion to that score - the sensor-resetting
+        idea (Lenser & Veloso 2000; Mixture-MCL, Thrun et al. 2001) on a uniform proposal, so
+        a fresh sample lands where the scan fits instead of anywhere [G]. Before any scan, or
+        with k = 1, the samples are plainly uniform.
+        """
+        k = self.options.injection_candidates
+        if k == 1 or self._last_scan is None or n == 0:
+            return self.uniform_samples(n)
+        candidates = self.uniform_samples(k * n)
+        z, angles, offset = self._last_scan
+        log_w = self.options.global_tempering * self._field_log_weights(
+            compose(candidates, offset), z, angles
+        )
+        w = np.exp(log_w - log_w.max())
+        picked = low_variance_resample(w / w.sum(), n, self.rng)
+        return np.asarray(candidates[picked], dtype=np.float64)
 
     def _around(self, pose: FloatArray, std: FloatArray, n: int) -> FloatArray:
         out = pose[None, :] + self.rng.normal(0.0, 1.0, (n, 3)) * std[None, :]
@@ -171,6 +201,7 @@ class MonteCarloLocalizer:
         self._hold_global = False
         if self.field is not None:
             log_w = self._field_log_weights(laser_poses, z, angles)
+            self._last_scan = (z, angles, offset)
             keep = np.isfinite(z) & (z > 0) & (z < o.likelihood_field.max_range)
             mean_lik = float(np.mean(np.exp(log_w / max(1, int(keep.sum())))))
             if self.mode == "global":
@@ -197,9 +228,16 @@ class MonteCarloLocalizer:
                 polygonal = bool(lines)
                 if polygonal:
                     log_w = log_w + self._log_asf(scan, laser_poses, log_w, lines)
-        if o.alpha_slow > 0 and o.alpha_fast > 0:
-            self._w_slow += o.alpha_slow * (mean_lik - self._w_slow)
-            self._w_fast += o.alpha_fast * (mean_lik - self._w_fast)
+        if self._augmented:
+            if self._w_started:
+                self._w_slow += o.alpha_slow * (mean_lik - self._w_slow)
+                self._w_fast += o.alpha_fast * (mean_lik - self._w_fast)
+            else:
+                # Both averages start at the first match, not at 0: from 0 the slow average
+                # needs hundreds of updates to reach the match level, and until then
+                # ``w_fast > w_slow`` switches injection off exactly while the robot is lost.
+                self._w_slow = self._w_fast = mean_lik
+                self._w_started = True
         log_total = np.log(self.weights + 1e-300) + log_w
         w = np.exp(log_total - log_total.max())
         self.weights = w / w.sum()
@@ -229,11 +267,25 @@ class MonteCarloLocalizer:
         )
         # The belief after the measurement is the weighted set; resampling and injection only
         # prepare the next cycle, so the estimate and v(s) are taken before them.
-        # In tracking nothing is injected and the resampled set describes the same belief.
-        if self.mode == "global":
+        # Without injection (tracking, no augmented MCL) the resampled set describes the same
+        # belief; with it (global mode, or augmented MCL in any mode) the uniform samples of
+        # the next cycle must not count in the estimate, v(s) or a regime switch.
+        if self.mode == "global" or self._augmented:
             self._posterior = (self.particles.copy(), self.weights.copy())
-        if ess < o.resample_threshold * len(self.particles):
-            self._resample()
+        doubted = self._doubted()
+        self._figures["doubted"] = float(doubted)
+        if doubted or ess < o.resample_threshold * len(self.particles):
+            self._resample(doubted)
+
+    def _doubted(self) -> bool:
+        """Global mode: the belief converged on a pose the reliability test refuses."""
+        o = self.options
+        if self.mode != "global" or o.doubt_injection == 0.0:
+            return False
+        if self._figures["reliability"] >= o.doubt_reliability:
+            return False
+        cov = self.covariance()
+        return float(cov[0, 0] + cov[1, 1]) < o.doubt_spread_m2
 
     def _refine(self, pose: FloatArray, scan: LaserScan, offset: FloatArray) -> FloatArray:
         """The estimate moved to the best likelihood-field score of all beams nearby.
@@ -319,7 +371,7 @@ class MonteCarloLocalizer:
         out[top] = np.log(asf)
         return out
 
-    def _resample(self) -> None:
+    def _resample(self, doubted: bool = False) -> None:
         o = self.options
         n_target = o.global_samples if self.mode == "global" else o.tracking_samples
         if o.kld.enabled:
@@ -328,13 +380,13 @@ class MonteCarloLocalizer:
         particles = self.particles[idx]
         inject = 0.0
         if self.mode == "global":
-            inject = o.global_injection
-        if o.alpha_slow > 0 and o.alpha_fast > 0 and self._w_slow > 0:
+            inject = o.doubt_injection if doubted else o.global_injection
+        if self._augmented and self._w_slow > 0:
             inject = max(inject, 1.0 - self._w_fast / self._w_slow)
         n_new = round(inject * n_target)
         if n_new:
             replace = self.rng.choice(n_target, n_new, replace=False)
-            particles[replace] = self.uniform_samples(n_new)
+            particles[replace] = self.injected_samples(n_new)
         self.particles = particles
         self.weights = np.full(n_target, 1.0 / n_target)
 
@@ -426,8 +478,10 @@ class MonteCarloLocalizer:
         self.mode = mode
         n = len(self.particles)
         if mode == "global" and n < o.global_samples:
-            extra = self.uniform_samples(o.global_samples - n)
-            keep_mass = n / o.global_samples
+            extra = self.injected_samples(o.global_samples - n)
+            keep_mass = (
+                n / o.global_samples if o.global_switch_keep is None else o.global_switch_keep
+            )
             self.particles = np.vstack([self.particles, extra])
             self.weights = np.concatenate(
                 [self.weights * keep_mass, np.full(len(extra), (1 - keep_mass) / len(extra))]

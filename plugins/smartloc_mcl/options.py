@@ -109,6 +109,44 @@ class MclOptions(BaseModel):
         description="In global mode, fraction of samples redrawn over free space at each "
         "resampling, so a kidnapped robot can be found again [G].",
     )
+    global_switch_keep: float | None = Field(
+        None,
+        gt=0,
+        lt=1,
+        description="On a switch from tracking to global mode, the share of the probability "
+        "mass the tracked belief keeps (the added uniform samples share the rest); None: its "
+        "share of the sample count, tracking_samples / global_samples [G].",
+    )
+    doubt_injection: float = Field(
+        0.0,
+        ge=0,
+        le=1,
+        description="Global mode: while the belief has converged (v(s) below "
+        "doubt_spread_m2) on a pose whose reliability is below doubt_reliability - a fit the "
+        "smart monitors refuse - resample at every update and redraw this fraction of the "
+        "samples uniformly (instead of global_injection); 0 disables [G].",
+    )
+    doubt_reliability: float = Field(
+        0.5,
+        ge=0,
+        le=1,
+        description="Reliability (fraction of beams agreeing) below which a converged global "
+        "belief is doubted; set it to the monitors' reliability_min [G].",
+    )
+    doubt_spread_m2: float = Field(
+        3.0,
+        gt=0,
+        description="v(s) in m² below which the global belief counts as converged; set it to "
+        "the monitors' v threshold [G].",
+    )
+    injection_candidates: int = Field(
+        1,
+        ge=1,
+        le=100,
+        description="Likelihood field: uniform candidates drawn per injected sample; the "
+        "injected ones are drawn among them in proportion to their (tempered) score against the "
+        "latest scan, like sensor-resetting localization; 1 = plain uniform injection [G].",
+    )
     alpha_slow: float = Field(
         0.0, ge=0, le=1, description="Augmented MCL long-term average rate; 0 disables [R]."
     )
