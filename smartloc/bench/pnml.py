@@ -99,6 +99,11 @@ def run_pnml_bench(options: PnmlBenchOptions) -> dict[str, Any]:
     names = options.models or tuple(
         sorted(p.parent.name for p in options.pnml_dir.glob("*/model.pnml"))
     )
+    if not names:
+        raise UserError(
+            f"{options.pnml_dir}: no */model.pnml under this folder, so there is nothing to time;"
+            " pass --pnml-dir with the MCC models (../shared/data/pnml)"
+        )
     models: dict[str, Any] = {}
     for name in names:
         path = options.pnml_dir / name / "model.pnml"

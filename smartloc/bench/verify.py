@@ -21,8 +21,12 @@ import click
 
 from smartloc.bench._timing import TimingStats, measure, result_envelope
 from smartloc.cli._common import emit_json, format_option, out_console
+from smartloc.errors import UserError
 
-__all__ = ["CTL_FORMULAS", "command", "run_benchmark"]
+__all__ = ["CTL_FORMULAS", "DEFAULT_CTL_MODEL", "command", "run_benchmark"]
+
+#: The MCC model of the CTL figures when none is named.
+DEFAULT_CTL_MODEL = "Philosophers-PT-000010"
 
 #: The formulas timed on the MCC graph (``{p}``: the model's first place).
 CTL_FORMULAS: tuple[str, ...] = (
@@ -77,17 +81,21 @@ def _ctl_on_model(model_file: Path, repeat: int) -> dict[str, Any]:
 
 
 def run_benchmark(
-    *, repeat: int = 5, model: str = "Philosophers-PT-000010", pnml_dir: Path | None = None
+    *, repeat: int = 5, model: str | None = None, pnml_dir: Path | None = None
 ) -> dict[str, Any]:
     """Run the benchmark and return its JSON envelope.
 
     Args:
         repeat: Samples per figure.
-        model: MCC model for the CTL figures (a folder of ``pnml_dir``).
+        model: MCC model for the CTL figures (a folder of ``pnml_dir``); ``None``:
+            ``DEFAULT_CTL_MODEL``, whose CTL figures are skipped (with a note) when it is absent.
         pnml_dir: Folder of MCC models (default ``../shared/data/pnml``).
 
     Returns:
         The result envelope (see :func:`smartloc.bench._timing.result_envelope`).
+
+    Raises:
+        UserError: A model named explicitly is not in ``pnml_dir``.
     """
     from smartloc.net.behaviour_graph import (
         BehaviourOptions,
@@ -116,9 +124,13 @@ def run_benchmark(
         "times are wall-clock on a possibly shared machine (see machine.load_average)",
         "ctl: one fresh Checker per sample, so every sub-formula is computed, not cached",
     ]
+    named = model is not None
+    model = model or DEFAULT_CTL_MODEL
     model_file = (pnml_dir or _pnml_dir()) / model / "model.pnml"
     if model_file.is_file():
         results["ctl"] = _ctl_on_model(model_file, repeat)
+    elif named:
+        raise UserError(f"{model_file}: no such MCC model; check --model {model} and --pnml-dir")
     else:
         notes.append(f"ctl skipped: {model} not found (looked for {model_file})")
     return result_envelope(
@@ -132,9 +144,9 @@ def run_benchmark(
 )
 @click.option(
     "--model",
-    default="Philosophers-PT-000010",
-    show_default=True,
-    help="MCC model (folder of ../shared/data/pnml) for the CTL figures.",
+    default=None,
+    help="MCC model (folder of ../shared/data/pnml) for the CTL figures"
+    " [default: Philosophers-PT-000010, skipped when absent].",
 )
 @click.option(
     "--pnml-dir",
@@ -143,7 +155,7 @@ def run_benchmark(
     help="Folder of MCC models [default: ../shared/data/pnml].",
 )
 @format_option
-def command(repeat: int, model: str, pnml_dir: Path | None, fmt: str) -> None:
+def command(repeat: int, model: str | None, pnml_dir: Path | None, fmt: str) -> None:
     """Time smartloc verify: the shipped net end to end, its behaviour graph, CTL on MCC graphs.
 
     \b

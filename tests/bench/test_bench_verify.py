@@ -32,3 +32,10 @@ def test_bench_verify_cli_without_models(tmp_path) -> None:  # type: ignore[no-u
     data = json.loads(out.stdout)
     assert "ctl" not in data["results"]
     assert any("ctl skipped" in n for n in data["notes"])
+
+
+def test_bench_verify_named_missing_model_is_bad_input(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    args = ["bench", "verify", "--repeat", "1", "--pnml-dir", str(tmp_path), "--model", "Nope"]
+    out = CliRunner().invoke(main, [*args, "--format", "json"])
+    assert out.exit_code == 2, out.output
+    assert "Nope" in out.output and "Traceback" not in out.output

@@ -51,5 +51,7 @@ def test_bench_pnml_missing_inputs_are_user_errors(tmp_path: Path) -> None:
         run_pnml_bench(PnmlBenchOptions(pnml_dir=tmp_path / "none", repeat=1))
     with pytest.raises(UserError, match="no such model file"):
         run_pnml_bench(PnmlBenchOptions(pnml_dir=tmp_path, models=("Nope",), repeat=1))
+    with pytest.raises(UserError, match="nothing to time"):  # a bar met on no model is no bar
+        run_pnml_bench(PnmlBenchOptions(pnml_dir=tmp_path, repeat=1))
     result = CliRunner().invoke(main, ["bench", "pnml", "--repeat", "0"])
     assert result.exit_code == 2
