@@ -27,7 +27,10 @@ __all__ = [
     "STATUS_MAX_STATES",
     "STATUS_OVERFLOW",
     "bfs_chunk",
+    "field_widths",
     "firing_tables",
+    "invariant_bounds",
+    "layout_fields",
     "rebuild_table",
     "token_stats",
     "unpack_rows",
@@ -94,6 +97,67 @@ def rebuild_table(keys: np.ndarray, n_states: int, table: np.ndarray) -> None:  
         table[idx, 0] = np.uint64(s + 1)
         for w in range(W):
             table[idx, w + 1] = keys[s, w]
+
+
+@njit(cache=True)
+def invariant_bounds(
+    weights: np.ndarray, initial: np.ndarray, bounds: np.ndarray
+) -> None:  # pragma: no cover - compiled
+    """Lower ``bounds[p]`` to ``floor((y . M0) / y_p)`` for each invariant ``y`` covering ``p``.
+
+    ``weights`` is ``(k, P)`` (one semi-positive P-invariant a row), ``initial`` the ``(P,)``
+    initial marking; ``bounds`` is updated in place.
+    """
+    for r in range(weights.shape[0]):
+        constant = np.int64(0)
+        for p in range(weights.shape[1]):
+            constant += weights[r, p] * initial[p]
+        for p in range(weights.shape[1]):
+            y = weights[r, p]
+            if y > 0 and constant // y < bounds[p]:
+                bounds[p] = constant // y
+
+
+@njit(cache=True)
+def field_widths(
+    bounds: np.ndarray, initial: np.ndarray, unbounded: int, growth_bits: int
+) -> np.ndarray:  # pragma: no cover - compiled
+    """Bits per place: enough for its bound, or a growth width where it has none.
+
+    A place whose bound is ``unbounded`` gets ``growth_bits``, or what its initial tokens
+    need if that is more.
+    """
+    out = np.empty(bounds.shape[0], dtype=np.int64)
+    for p in range(bounds.shape[0]):
+        unknown = bounds[p] == unbounded
+        value = initial[p] if unknown else bounds[p]
+        width = 0
+        while value > 0:
+            value >>= 1
+            width += 1
+        out[p] = max(growth_bits if unknown else 1, width)
+    return out
+
+
+@njit(cache=True)
+def layout_fields(bits: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:  # pragma: no cover
+    """Word and bit offset of each field, in place order, a new word when one does not fit.
+
+    Returns:
+        ``(word, shift, n_words)``.
+    """
+    word = np.zeros(bits.shape[0], dtype=np.int64)
+    shift = np.zeros(bits.shape[0], dtype=np.int64)
+    w = 0
+    used = 0
+    for p in range(bits.shape[0]):
+        if used + bits[p] > 64:
+            w += 1
+            used = 0
+        word[p] = w
+        shift[p] = used
+        used += bits[p]
+    return word, shift, w + 1
 
 
 @njit(cache=True)

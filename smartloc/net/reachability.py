@@ -15,8 +15,8 @@ How it is fast:
 - successor generation and duplicate removal run in one compiled numba loop with an
   open-addressing hash table over the packed rows (:mod:`smartloc.net._reach_kernels`);
 - the per-call set-up is small, so a graph of a few hundred states costs about 0.1-0.2 ms:
-  the firing tables are built by one compiled pass over the arcs, the bounds from the
-  P-invariant matrix at once, and the buffers start sized for
+  the firing tables are built by one compiled pass over the arcs, the bounds by one over
+  the P-invariant matrix, and the buffers start sized for
   :data:`DEFAULT_INITIAL_CAPACITY` states (fewer when the fields cannot tell more apart)
   and double as the graph grows.
 
@@ -109,7 +109,7 @@ class PackedLayout:
     n_words: int
 
     @classmethod
-    def from_bits(cls, bits: Sequence[int]) -> PackedLayout:
+    def from_bits(cls, bits: Sequence[int] | IntArray) -> PackedLayout:
         """Lay fields out in place order, starting a new word when one does not fit.
 
         Args:
@@ -118,15 +118,9 @@ class PackedLayout:
         Returns:
             The layout.
         """
-        word = np.zeros(len(bits), dtype=np.int64)
-        shift = np.zeros(len(bits), dtype=np.int64)
-        w, used = 0, 0
-        for p, b in enumerate(bits):
-            if used + b > _WORD_BITS:
-                w, used = w + 1, 0
-            word[p], shift[p] = w, used
-            used += b
-        return cls(np.asarray(bits, dtype=np.int64), word, shift, w + 1)
+        widths = np.array(bits, dtype=np.int64)
+        word, shift, n_words = kern.layout_fields(widths)
+        return cls(widths, word, shift, int(n_words))
 
     @property
     def field_max(self) -> IntArray:
@@ -334,8 +328,8 @@ def place_bounds(cnet: CompiledNet) -> IntArray:
 
     The bound of place ``p`` is the smallest ``floor((y . M0) / y_p)`` over the P-invariants
     ``y`` covering ``p``, never more than its capacity, never less than its initial tokens
-    (the same numbers as :func:`smartloc.net.invariants.structural_bounds`, computed on the
-    invariant matrix at once).
+    (the same numbers as :func:`smartloc.net.invariants.structural_bounds`, computed in one
+    compiled pass over the invariant matrix).
 
     Args:
         cnet: The compiled net.
@@ -350,28 +344,8 @@ def place_bounds(cnet: CompiledNet) -> IntArray:
         weights = p_invariant_matrix(cnet)
     except AnalysisLimitError:
         return bounds
-    if weights.shape[0] == 0:
-        return bounds
-    constants = weights @ cnet.initial
-    covered = weights > 0
-    per_invariant = np.where(covered, constants[:, None] // np.maximum(weights, 1), UNBOUNDED)
-    out: IntArray = np.minimum(bounds, per_invariant.min(axis=0))
-    return out
-
-
-def _bits_for(bounds: IntArray, initial: IntArray) -> list[int]:
-    """Field width per place: enough for its bound, or a growth width for an unknown bound.
-
-    A place without a known bound starts with :data:`DEFAULT_GROWTH_BITS`, or wider when its
-    initial tokens need it.
-    """
-    out = []
-    for b, m0 in zip(bounds.tolist(), initial.tolist(), strict=True):
-        if b == UNBOUNDED:
-            out.append(max(DEFAULT_GROWTH_BITS, int(m0).bit_length()))
-        else:
-            out.append(max(1, int(b).bit_length()))
-    return out
+    kern.invariant_bounds(weights, cnet.initial, bounds)
+    return bounds
 
 
 class _FiringTables(NamedTuple):
@@ -508,7 +482,9 @@ def explore(
             b = _bounds_from_coverability(cnet, b, time_budget)
     else:
         b = np.maximum(np.asarray(bounds, dtype=np.int64), cnet.initial)
-    bits = _bits_for(b, cnet.initial)
+    # A place without a known bound starts at DEFAULT_GROWTH_BITS, or wider when its initial
+    # tokens need it.
+    bits = kern.field_widths(b, cnet.initial, UNBOUNDED, DEFAULT_GROWTH_BITS)
     while True:
         layout = PackedLayout.from_bits(bits)
         result = _run(cnet, layout, max_states, time_budget, progress, start, initial_capacity)
