@@ -16,16 +16,24 @@ Cases: *Intel tracking* (the whole log, start at the first GMapping pose); *Inte
 unknown start at ``starts`` scans spread evenly over the log, 60 scans each); *Wean global*
 (``robotdata1``, no ground truth: after the first absolute pose, the share of scans whose
 reliability at the estimate is at least 80 %, and the absolute (and, separately, odometry)
-poses published outside the map's free space). The Wean case also reports the *reliability
-ceiling*: on every ``CeilingSearch.every``-th scan after convergence, the highest reliability of
-any pose near the published one (:func:`best_reliability_near`), which bounds what any filter
-could reach with this map and rule.
+poses published outside the map's free space), on two maps: the given ``wean.dat`` (10 cm,
+the paper-style map) and a 5 cm map that :func:`build_wean_map` builds from the other log,
+``robotdata2``, in a temporary folder (the map the robot's own laser agrees with; it judges
+the bar). With ``wean_checks`` the built case adds a cross-check (``robotdata2`` on a map
+built from ``robotdata1``) and the self-referential upper bound (``robotdata1`` on its own
+map). Every Wean case also reports the *reliability ceiling*: on every
+``CeilingSearch.every``-th scan after convergence, the highest reliability of any pose near
+the published one (:func:`best_reliability_near`), which bounds what any filter could reach
+with that map and rule.
 Bars (the issue's) are judged for the shipped model; exit 1 when one fails.
 """
 
 from __future__ import annotations
 
 import math
+import tempfile
+import time
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -41,9 +49,19 @@ from smartloc.se2 import compose, wrap_angle
 
 if TYPE_CHECKING:
     from smartloc.io.records import LaserScan
+    from smartloc.maps.grid import OccupancyGrid
     from smartloc.maps.raycast import RayCaster
 
-__all__ = ["MODELS", "CeilingSearch", "best_reliability_near", "command", "run_accuracy_bench"]
+__all__ = [
+    "MODELS",
+    "CeilingSearch",
+    "best_reliability_near",
+    "build_wean_map",
+    "command",
+    "later_scan_figures",
+    "run_accuracy_bench",
+    "wean_bar",
+]
 
 _ROOT = Path(__file__).resolve().parents[2]
 _DATA = _ROOT.parent / "shared" / "data" / "laser"
@@ -250,25 +268,61 @@ def _ceiling(grid: Any, log: Path, later: list[dict[str, Any]]) -> dict[str, Any
     }
 
 
-def _wean(model: dict[str, Any], seed: int) -> dict[str, Any]:
-    from smartloc.maps.formats import load_map
-    from smartloc.runs.replay import ReplayOptions, replay
+def build_wean_map(log: Path, out: Path, *, resolution: float = 0.05) -> dict[str, Any]:
+    """Build a map from a Wean log and write it as a ROS map, like ``smartloc map build``.
 
-    folder = _DATA / "cmu-wean"
-    map_path = _need(folder / "wean.dat.gz")
-    result = replay(
-        ReplayOptions(
-            log=_need(folder / "robotdata1.log.gz"),
-            map=map_path,
-            config=_ROOT / "configs" / "replay_wean.yaml",
-            global_localization=True,
-            primary_options=model,
-            seed=seed,
-        )
+    The builder runs with the ``map build`` defaults (scan registration, modified HIMM); no
+    line detector is attached because without ``--features`` the Hough gate's decision only
+    moves the mapping net's method token and never changes the map (the map is byte for byte
+    the one ``smartloc map build LOG --out DIR`` writes).
+
+    Args:
+        log: The log (``robotdata2.log.gz`` for the built-map case).
+        out: The ``map.yaml`` to write (its ``map.pgm`` beside it); overwritten.
+        resolution: Cell size, metres.
+
+    Returns:
+        ``{"log", "scans", "accepted", "discarded", "resolution_m", "seconds"}``.
+    """
+    from smartloc.io.robot_log import read_log
+    from smartloc.mapping import MapBuilder, MapBuilderOptions
+    from smartloc.maps.himm import HimmOptions
+    from smartloc.maps.ros_map import write_ros_map
+
+    started = time.perf_counter()
+    builder = MapBuilder(
+        MapBuilderOptions(himm=HimmOptions(method="modified", resolution=resolution))
     )
-    grid = load_map(map_path)
-    conv = result.summary["converged_after_scans"]
-    later = [] if conv is None else list(result.cycles[conv - 1 :])
+    builder.add_all(read_log(_need(log)).scans)
+    write_ros_map(builder.grid.to_occupancy_grid(), out, overwrite=True)
+    summary = builder.summary()
+    return {
+        "log": log.name,
+        "scans": summary["scans"],
+        "accepted": summary["accepted"],
+        "discarded": summary["discarded"],
+        "resolution_m": resolution,
+        "seconds": round(time.perf_counter() - started, 3),
+    }
+
+
+def later_scan_figures(
+    cycles: Sequence[Mapping[str, Any]], converged_after: int | None, grid: OccupancyGrid
+) -> dict[str, Any]:
+    """The Wean bar's figures over the cycles from the first absolute pose on.
+
+    Args:
+        cycles: Replay cycle records (``figures.reliability``, ``pose``, ``pose_source``).
+        converged_after: The 1-based cycle of the first absolute pose; None if there was none.
+        grid: The map the run localized on; its free cells are the free space.
+
+    Returns:
+        ``later_scans`` (counted from the converging scan), ``reliability_at_least_80_share``
+        and ``reliability_median`` (None without later scans; a cycle without a reliability
+        counts as 0), and the published poses outside free space (outside the grid, or on an
+        occupied or unknown cell) by source, ``localizer`` and ``odometry``.
+    """
+    later = [] if converged_after is None else list(cycles[converged_after - 1 :])
     rel = np.array([float(c["figures"].get("reliability", 0.0)) for c in later])
     off_free = {"localizer": 0, "odometry": 0}
     for c in later:
@@ -278,17 +332,104 @@ def _wean(model: dict[str, Any], seed: int) -> dict[str, Any]:
         inside = bool(grid.contains_cell(rc))
         if not inside or not bool(grid.free[int(rc[0]), int(rc[1])]):
             off_free[c["pose_source"]] += 1
-    share = float(np.mean(rel >= 0.8)) if rel.size else None
     return {
-        "scans": result.summary["cycles"],
-        "converged_after_scans": conv,
-        "reliability_at_least_80_share": share,
-        "reliability_ceiling": _ceiling(grid, folder / "robotdata1.log.gz", later),
+        "later_scans": len(later),
+        "reliability_at_least_80_share": float(np.mean(rel >= 0.8)) if rel.size else None,
+        "reliability_median": float(np.median(rel)) if rel.size else None,
         "absolute_poses_outside_free_space": off_free["localizer"],
         "odometry_poses_outside_free_space": off_free["odometry"],
-        "pose_source_share": result.summary["pose_source_share"],
-        "passed": share is not None and share >= 0.9 and off_free["localizer"] == 0,
     }
+
+
+def wean_bar(
+    log: Path,
+    map_path: Path,
+    model: dict[str, Any],
+    seed: int,
+    *,
+    config: Path | None = None,
+    ceiling: bool = True,
+) -> dict[str, Any]:
+    """The issue's Wean bar for one log on one map: a global replay, then the later scans.
+
+    Args:
+        log: The Wean log to localize (``robotdata1.log.gz`` for the bar).
+        map_path: The map to localize on (``wean.dat.gz`` or a built ROS map).
+        model: Primary-localizer options merged into the config.
+        seed: The replay's seed.
+        config: Robot config; ``configs/replay_wean.yaml`` when omitted.
+        ceiling: Also search the reliability ceiling (:func:`best_reliability_near`).
+
+    Returns:
+        The map and log names, the scans, the convergence, :func:`later_scan_figures`, the
+        ``reliability_ceiling`` (``{"scans": 0}`` when not searched), the pose-source shares,
+        the replay's seconds and ``passed`` (at least 80 % on at least 90 % of the later
+        scans and no absolute pose outside free space).
+    """
+    from smartloc.maps.formats import load_map
+    from smartloc.runs.replay import ReplayOptions, replay
+
+    result = replay(
+        ReplayOptions(
+            log=_need(log),
+            map=_need(map_path),
+            config=config or _ROOT / "configs" / "replay_wean.yaml",
+            global_localization=True,
+            primary_options=model,
+            seed=seed,
+        )
+    )
+    grid = load_map(map_path)
+    conv = result.summary["converged_after_scans"]
+    figures = later_scan_figures(result.cycles, conv, grid)
+    later = [] if conv is None else list(result.cycles[conv - 1 :])
+    share = figures["reliability_at_least_80_share"]
+    return {
+        "log": log.name,
+        "map": map_path.name,
+        "scans": result.summary["cycles"],
+        "converged_after_scans": conv,
+        **figures,
+        "reliability_ceiling": _ceiling(grid, log, later) if ceiling else {"scans": 0},
+        "pose_source_share": result.summary["pose_source_share"],
+        "replay_seconds": result.summary["seconds"],
+        "passed": share is not None
+        and share >= 0.9
+        and figures["absolute_poses_outside_free_space"] == 0,
+    }
+
+
+def _wean(model: dict[str, Any], seed: int) -> dict[str, Any]:
+    """robotdata1 on the given ``wean.dat`` (the paper-style map)."""
+    folder = _DATA / "cmu-wean"
+    return wean_bar(folder / "robotdata1.log.gz", folder / "wean.dat.gz", model, seed)
+
+
+def _wean_built(model: dict[str, Any], seed: int, *, checks: bool) -> dict[str, Any]:
+    """robotdata1 on a 5 cm map built from robotdata2 (and, with ``checks``, the others).
+
+    The maps are built into a temporary folder and removed afterwards. ``checks`` adds the
+    cross-check (robotdata2 on a map built from robotdata1) and the self-referential upper
+    bound (robotdata1 on its own map), which never judge the bar.
+    """
+    folder = _DATA / "cmu-wean"
+    log1, log2 = folder / "robotdata1.log.gz", folder / "robotdata2.log.gz"
+    config = _ROOT / "configs" / "replay_wean.yaml"
+    with tempfile.TemporaryDirectory(prefix="smartloc-wean-") as tmp:
+        map2 = Path(tmp) / "robotdata2.yaml"
+        out: dict[str, Any] = {"map_build": build_wean_map(log2, map2)}
+        out.update(wean_bar(log1, map2, model, seed, config=config))
+        if checks:
+            map1 = Path(tmp) / "robotdata1.yaml"
+            built1 = build_wean_map(log1, map1)
+            cross = wean_bar(log2, map1, model, seed, config=config, ceiling=False)
+            self_map = wean_bar(log1, map1, model, seed, config=config)
+            for case in (cross, self_map):
+                case["map_build"] = built1
+                case["judges_the_bar"] = False
+            out["cross_check"] = cross
+            out["self_map_upper_bound"] = self_map
+    return out
 
 
 def run_accuracy_bench(
@@ -298,25 +439,38 @@ def run_accuracy_bench(
     starts: int,
     wean: bool,
     seed: int,
+    wean_built: bool = True,
+    wean_checks: bool = False,
 ) -> dict[str, Any]:
     """Run the cases for the given models (see the module docstring).
 
+    Args:
+        models: Models of the Intel tracking case.
+        global_models: Models of the Intel global and the Wean cases.
+        starts: Intel global starts.
+        wean: Run the Wean cases.
+        seed: Seed of every replay.
+        wean_built: With ``wean``, also the built-map case (robotdata1 on a map built from
+            robotdata2), which then judges the Wean bar.
+        wean_checks: With ``wean_built``, the cross-check and the self-map upper bound.
+
     Returns:
         ``{"tracking": {model: ...}, "global": {model: ...}, "wean": {model: ...},
-        "bars_passed": bool | None}`` (None when the shipped model was not run).
+        "wean_built": {model: ...}, "bars_passed": bool | None}`` (None when the shipped
+        model was not run). The Wean bar is judged on the built map when it ran, else on
+        ``wean.dat``.
     """
-    out: dict[str, Any] = {"tracking": {}, "global": {}, "wean": {}}
+    out: dict[str, Any] = {"tracking": {}, "global": {}, "wean": {}, "wean_built": {}}
     for name in models:
         out["tracking"][name] = _tracking(MODELS[name], seed)
     for name in global_models:
         out["global"][name] = _global(MODELS[name], starts, seed)
         if wean:
             out["wean"][name] = _wean(MODELS[name], seed)
-    verdicts = [
-        out[case][SHIPPED]["passed"]
-        for case in ("tracking", "global", "wean")
-        if SHIPPED in out[case]
-    ]
+            if wean_built:
+                out["wean_built"][name] = _wean_built(MODELS[name], seed, checks=wean_checks)
+    judged = ("tracking", "global", "wean_built" if out["wean_built"] else "wean")
+    verdicts = [out[case][SHIPPED]["passed"] for case in judged if SHIPPED in out[case]]
     out["bars_passed"] = all(verdicts) if verdicts else None
     return out
 
@@ -341,7 +495,20 @@ def run_accuracy_bench(
     help="Models for the global cases (repeatable).",
 )
 @click.option("--starts", type=click.IntRange(min=1), default=20, show_default=True)
-@click.option("--wean/--no-wean", default=True, show_default=True, help="CMU Wean case.")
+@click.option("--wean/--no-wean", default=True, show_default=True, help="CMU Wean cases.")
+@click.option(
+    "--wean-built/--no-wean-built",
+    default=True,
+    show_default=True,
+    help="Wean on a map built from robotdata2 (in a temporary folder); it judges the bar.",
+)
+@click.option(
+    "--wean-checks/--no-wean-checks",
+    default=False,
+    show_default=True,
+    help="Also robotdata2 on a map from robotdata1, and robotdata1 on its own map (an upper "
+    "bound, never the bar).",
+)
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @format_option
 def command(
@@ -349,6 +516,8 @@ def command(
     global_models: tuple[str, ...],
     starts: int,
     wean: bool,
+    wean_built: bool,
+    wean_checks: bool,
     seed: int,
     fmt: str,
 ) -> None:
@@ -357,15 +526,24 @@ def command(
     Exits 1 when a bar fails for the shipped model (Intel tracking median <= 0.04 m, p95 <=
     0.10 m, max <= 0.30 m, no wrong absolute pose; Intel global: 16 of 20 starts absolute
     within 60 scans below 0.3 m, no wrong absolute pose; Wean: reliability >= 80 % on 90 % of
-    the scans after convergence, never outside free space).
+    the scans after convergence, never outside free space, judged on a 5 cm map built from
+    robotdata2 in a temporary folder; wean.dat is reported beside it).
 
     \b
     Example:
       smartloc bench accuracy --format json > accuracy.json
       smartloc bench accuracy --model likelihood_field --global-model likelihood_field --no-wean
+      smartloc bench accuracy --model likelihood_field --global-model likelihood_field \\
+          --starts 1 --wean-checks --format json
     """
     results = run_accuracy_bench(
-        list(models), list(global_models), starts=starts, wean=wean, seed=seed
+        list(models),
+        list(global_models),
+        starts=starts,
+        wean=wean,
+        seed=seed,
+        wean_built=wean_built,
+        wean_checks=wean_checks,
     )
     envelope = result_envelope(
         "accuracy",
@@ -375,9 +553,14 @@ def command(
             "global_models": list(global_models),
             "starts": starts,
             "wean": wean,
+            "wean_built": wean_built,
+            "wean_checks": wean_checks,
             "seed": seed,
         },
-        notes=["bars are judged for the shipped model (likelihood_field)"],
+        notes=[
+            "bars are judged for the shipped model (likelihood_field)",
+            "the Wean bar is judged on the map built from robotdata2 when it ran",
+        ],
     )
     if fmt == "json":
         emit_json(envelope)
@@ -395,17 +578,30 @@ def command(
                 f"localized, wrong absolute poses {r['wrong_absolute_poses_total']}"
             )
         for name, r in results["wean"].items():
-            console.print(
-                f"Wean global    {name:>16}: converged after {r['converged_after_scans']}, "
-                f"reliability >= 80 % on {r['reliability_at_least_80_share']} of later scans, "
-                f"{r['absolute_poses_outside_free_space']} absolute poses outside free space"
-            )
-            ceil = r["reliability_ceiling"]
-            if ceil["scans"]:
-                console.print(
-                    f"  best reliability near the published pose ({ceil['scans']} scans): "
-                    f"median {ceil['median']:.2f}, max {ceil['max']:.2f}, "
-                    f">= 80 % on {ceil['at_least_80_share']:.2f}"
-                )
+            _print_wean(console, f"Wean global    {name:>16} on wean.dat", r)
+        for name, r in results["wean_built"].items():
+            _print_wean(console, f"Wean global    {name:>16} on the robotdata2 map", r)
+            for key, label in (
+                ("cross_check", "cross-check: robotdata2 on the robotdata1 map"),
+                ("self_map_upper_bound", "upper bound: robotdata1 on its own map"),
+            ):
+                if key in r:
+                    _print_wean(console, f"  {label}", r[key])
     if results["bars_passed"] is False:
         raise SystemExit(EXIT_CHECK_FAILED)
+
+
+def _print_wean(console: Any, label: str, r: Mapping[str, Any]) -> None:
+    share = r["reliability_at_least_80_share"]
+    console.print(
+        f"{label}: converged after {r['converged_after_scans']}, reliability >= 80 % on "
+        f"{'-' if share is None else f'{share:.3f}'} of later scans, "
+        f"{r['absolute_poses_outside_free_space']} absolute poses outside free space"
+    )
+    ceil = r["reliability_ceiling"]
+    if ceil["scans"]:
+        console.print(
+            f"  best reliability near the published pose ({ceil['scans']} scans): "
+            f"median {ceil['median']:.2f}, max {ceil['max']:.2f}, "
+            f">= 80 % on {ceil['at_least_80_share']:.2f}"
+        )

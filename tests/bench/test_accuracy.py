@@ -1,14 +1,15 @@
-"""Tests of the reliability-ceiling search of ``smartloc bench accuracy``."""
+"""Tests of ``smartloc bench accuracy``: the reliability-ceiling search and the Wean figures."""
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from smartloc.bench.accuracy import CeilingSearch, best_reliability_near
+from smartloc.bench.accuracy import CeilingSearch, best_reliability_near, later_scan_figures
 from smartloc.io.records import LaserScan
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.maps.raycast import ExactRayCaster
@@ -96,3 +97,57 @@ def test_a_scan_from_elsewhere_stays_unreliable() -> None:
 def test_the_search_options_refuse_unknown_fields() -> None:
     with pytest.raises(ValidationError):
         CeilingSearch(coarse=1.0)  # type: ignore[call-arg]
+
+
+def _cycle(
+    rel: float | None, pose: tuple[float, float] | None, source: str | None
+) -> dict[str, Any]:
+    figures: dict[str, float] = {} if rel is None else {"reliability": rel}
+    return {
+        "figures": figures,
+        "pose": None if pose is None else [pose[0], pose[1], 0.0],
+        "pose_source": source,
+    }
+
+
+def test_the_later_scans_start_at_the_converging_scan() -> None:
+    grid = _room()
+    cycles = [
+        _cycle(0.1, None, None),  # before convergence: not counted
+        _cycle(0.9, (2.0, 2.0), "localizer"),  # cycle 2 converges
+        _cycle(0.8, (2.0, 2.0), "localizer"),  # exactly 80 % counts
+        _cycle(0.79, (2.0, 2.0), "odometry"),
+        _cycle(None, None, None),  # no reliability: counts as 0
+    ]
+    f = later_scan_figures(cycles, 2, grid)
+    assert f["later_scans"] == 4
+    assert f["reliability_at_least_80_share"] == pytest.approx(0.5)
+    assert f["reliability_median"] == pytest.approx((0.79 + 0.8) / 2)
+    assert f["absolute_poses_outside_free_space"] == 0
+    assert f["odometry_poses_outside_free_space"] == 0
+
+
+def test_poses_on_walls_unknown_cells_or_off_the_grid_leave_free_space() -> None:
+    occ = np.zeros((60, 80), dtype=bool)
+    occ[0, :] = True
+    unknown = np.zeros_like(occ)
+    unknown[30:, 60:] = True
+    grid = OccupancyGrid.from_masks(occ, 0.1, unknown=unknown)
+    cycles = [
+        _cycle(0.9, (2.0, 0.05), "localizer"),  # on the wall row
+        _cycle(0.9, (7.0, 4.0), "localizer"),  # unknown corner
+        _cycle(0.9, (-1.0, 2.0), "odometry"),  # off the grid
+        _cycle(0.9, (2.0, 2.0), "odometry"),  # free
+        _cycle(0.9, (2.0, 2.0), None),  # nothing published: ignored
+    ]
+    f = later_scan_figures(cycles, 1, grid)
+    assert f["absolute_poses_outside_free_space"] == 2
+    assert f["odometry_poses_outside_free_space"] == 1
+    assert f["reliability_at_least_80_share"] == pytest.approx(1.0)
+
+
+def test_no_convergence_gives_no_later_scans() -> None:
+    f = later_scan_figures([_cycle(0.9, (2.0, 2.0), "odometry")], None, _room())
+    assert f["later_scans"] == 0
+    assert f["reliability_at_least_80_share"] is None
+    assert f["reliability_median"] is None
