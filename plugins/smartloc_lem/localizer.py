@@ -26,8 +26,9 @@ from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from smartloc.errors import PluginError
 from smartloc.hookspecs import (
     CycleView,
     Estimate,
@@ -66,8 +67,20 @@ class LemLocalizerOptions(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    lemset: str = Field(
-        description="LEM set file from 'smartloc lem build' (relative to the config file)."
+    lemset: str | None = Field(
+        None,
+        description="LEM set file from 'smartloc lem build' (relative to the config file).",
+    )
+    world: str | None = Field(
+        None,
+        description=(
+            "Instead of a LEM set file: a bundled world name or world file (relative to the"
+            " config file) whose subdivisions are built at start-up, as 'smartloc lem build'"
+            " builds them (about a second for office_floor)."
+        ),
+    )
+    build_seed: int = Field(
+        0, ge=0, description="Seed of the LEM set built from 'world' (as 'lem build --seed')."
     )
     sensor: Literal["sonar", "laser", "both"] = Field(
         "sonar", description="Which readings build the CLEM [S sonar; laser optional]."
@@ -78,8 +91,27 @@ class LemLocalizerOptions(BaseModel):
         0.5, gt=0, le=1, description="Located needs P_final of the best at least this [G]."
     )
     stable_cycles: int = Field(3, ge=1, description="...for this many updates in a row [G].")
+    update_every_s: float = Field(
+        0.0,
+        ge=0,
+        description=(
+            "Run the matching and Bayes step at most once per this many seconds, the first"
+            " this long after the first reading (0: at every update) [G]. With window_s the"
+            " steps see (nearly) independent readings instead of counting one window many"
+            " times."
+        ),
+    )
     use_orientation: bool = Field(True, description="Use p_dir in Eq. (8).")
     bayes: BayesOptions = Field(default_factory=BayesOptions)
+
+    @model_validator(mode="after")
+    def _one_lemset(self) -> LemLocalizerOptions:
+        if (self.lemset is None) == (self.world is None):
+            raise ValueError(
+                "give exactly one of 'lemset' (a file from 'smartloc lem build') and 'world'"
+                " (a world whose LEM set is built at start-up)"
+            )
+        return self
 
 
 class LemLocalizer:
@@ -98,6 +130,7 @@ class LemLocalizer:
         self._travel = 0.0
         self._best = -1
         self._stable = 0
+        self._last_step: float | None = None
         n = 16
         self._sonar_angles = 2 * np.pi * np.arange(n) / n
         lo = np.array([p.min(axis=0) for p in lemset.polygons])
@@ -134,6 +167,13 @@ class LemLocalizer:
             self._add(self._time, self._odom, local, r[ok])
         if not self._readings:
             return
+        if self._last_step is None:
+            self._last_step = self._readings[0][0]
+            if self.options.update_every_s > 0:
+                return
+        elif self._time - self._last_step < self.options.update_every_s - 1e-9:
+            return
+        self._last_step = self._time
         pts = np.vstack([p for _t, p, _r in self._readings])
         ranges = np.concatenate([r for _t, _p, r in self._readings])
         current = transform_points(inverse(self._odom), pts)
@@ -207,9 +247,38 @@ def _inside(poly: FloatArray, point: tuple[float, float]) -> bool:
     return bool(np.count_nonzero(crosses & (x < xi)) % 2 == 1)
 
 
+def _world_lemset(options: LemLocalizerOptions, base_dir: Path) -> LemSet:
+    from smartloc.bench.lem import lemset_for_world
+    from smartloc.sim.world import load_world
+
+    name = str(options.world)
+    candidate = Path(name)
+    if not candidate.is_absolute():
+        candidate = base_dir / candidate
+    world = load_world(candidate if candidate.is_file() else name)
+    if not world.cells:
+        raise PluginError(
+            f"lem: world {world.name!r} has no convex subdivisions; add a 'subdivisions:'"
+            " block to the world file (docs/simulator.md) or give a LEM set file as 'lemset'"
+        )
+    lemset: LemSet = lemset_for_world(world, options.build_seed)
+    return lemset
+
+
 def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> LemLocalizer:
-    """Factory of the ``lem`` localizer: loads the LEM set (relative to the config's folder)."""
-    path = Path(options.lemset)
+    """Factory of the ``lem`` localizer.
+
+    Loads the LEM set file ``lemset`` (relative to the config's folder), or builds the LEM set
+    of ``world`` at start-up.
+
+    Raises:
+        LemSetFileError: The LEM set file is missing or damaged.
+        ConfigError: The world cannot be loaded.
+        PluginError: The world has no subdivisions.
+    """
+    if options.world is not None:
+        return LemLocalizer(options, _world_lemset(options, context.base_dir))
+    path = Path(str(options.lemset))
     if not path.is_absolute():
         path = context.base_dir / path
     return LemLocalizer(options, load_lemset(path))

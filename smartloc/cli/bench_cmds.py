@@ -16,6 +16,7 @@ BENCHMARKS: dict[str, str] = {
     "engine": "smartloc.bench.engine:command",
     "sim": "smartloc.bench.sim:command",
     "demo": "smartloc.bench.demo:command",
+    "lem-demo": "smartloc.bench.lem_demo:command",
     "verify": "smartloc.bench.verify:command",
     "pnml": "smartloc.bench.pnml:command",
     "lem": "smartloc.bench.lem:command",

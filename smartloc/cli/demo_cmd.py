@@ -1,4 +1,4 @@
-"""``smartloc demo``: closed-loop smart localization in the simulated exhibition hall."""
+"""``smartloc demo``: closed-loop smart localization in a simulated world (hall by default)."""
 
 from __future__ import annotations
 
@@ -71,34 +71,52 @@ def _story_table(story: Any, records: tuple[dict[str, Any], ...]) -> Table:
         table.add_row("  detected (NotLocSucc)", at(k.detected))
         n = "" if k.cycles_to_recover is None else f", {k.cycles_to_recover} cycles later"
         table.add_row("  recovered (right absolute pose)", at(k.recovered) + n)
+    lem = story.lem
+    if lem is not None:
+        right = {None: "", True: ", right", False: ", wrong"}
+        table.add_row(
+            "SubdivisionLocated (LEM)",
+            at(lem.located)
+            + ("" if lem.located is None else f": {lem.located_region}{right[lem.located_right]}"
+               f" (robot in {lem.located_truth})"),
+        )  # fmt: skip
+        table.add_row(
+            "  MCL seeded in the subdivision",
+            at(lem.seeded)
+            + ("" if lem.seeded is None else f": {lem.seeded_region}{right[lem.seeded_right]}"),
+        )  # fmt: skip
+        table.add_row("  LocSucc after the seeding", at(lem.locsucc_after_seeding))
+        table.add_row("  right absolute pose after it", at(lem.right_absolute_after_seeding))
     return table
 
 
 @click.command("demo")
-@click.option("--world", help="A bundled world or world file (default: the config's).")
-@click.option("--seed", type=click.IntRange(min=0), default=1, show_default=True,
-              help="Seed of the whole run (simulator, localizers, behaviours).")  # fmt: skip
+@click.option("--world", help="A bundled world or world file (default: the config's); a world"
+              " with a bundled demo (office_floor) brings its config and scenario.")  # fmt: skip
+@click.option("--seed", type=click.IntRange(min=0),
+              help="Seed of the whole run (simulator, localizers, behaviours); default: the"
+              " config's (1 for the hall).")  # fmt: skip
 @click.option("--out", "out_dir", type=click.Path(path_type=Path, file_okay=False),
               default=Path("runs/demo"), show_default=True,
               help="Run directory (cycles.jsonl, *.tum, summary.json).")  # fmt: skip
 @click.option("--config", type=click.Path(path_type=Path, dir_okay=False),
-              help="Robot config, simulator source (default: bundled).")  # fmt: skip
+              help="Robot config, simulator source (default: the world's bundled).")  # fmt: skip
 @click.option("--scenario", type=click.Path(path_type=Path, dir_okay=False),
-              help="Crowds, kidnappings and duration (default: the bundled one).")  # fmt: skip
+              help="Crowds, kidnappings, start and duration (default: the world's).")  # fmt: skip
 @click.option("--force", is_flag=True, help="Replace an earlier run in --out.")
 @format_option
 @click.pass_context
 def demo(
     ctx: click.Context,
     world: str | None,
-    seed: int,
+    seed: int | None,
     out_dir: Path,
     config: Path | None,
     scenario: Path | None,
     force: bool,
     fmt: str,
 ) -> None:
-    """Closed-loop smart localization in the simulated exhibition hall.
+    """Closed-loop smart localization in the simulated exhibition hall (or office floor).
 
     The robot starts lost and explores randomly; MCL converges and LocSucc switches it to
     planned motion; a crowd gathers round it and leaves (Fig. 9: update skipped, "Please move
@@ -108,11 +126,18 @@ def demo(
     directory (refusing to replace an earlier run unless --force). Exit 1 when the story's
     checks fail (e.g. a wrong absolute pose in the crowd).
 
+    With --world office_floor the office floor's own config and scenario run
+    (nets/lem_then_mcl.yaml): the robot starts lost anywhere on the floor, the LEM localizer
+    locates its subdivision from the sonar ring (SubdivisionLocated), MCL is seeded inside it,
+    and LocSucc hands over to smart localization; the story says whether the located
+    subdivision was the right one.
+
     \b
     Examples:
       smartloc demo
       smartloc demo --seed 7 --out runs/demo7 --format json
       smartloc demo --force          # run again into runs/demo
+      smartloc demo --world office_floor --out runs/office
     """
     from smartloc.demo import prepare_demo, run_demo
 

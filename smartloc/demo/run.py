@@ -1,7 +1,9 @@
 """The demo run: the robot config and the scenario through the ordinary runtime, closed loop.
 
-:func:`prepare_demo` loads the robot config (default: the bundled
-``exhibition_hall.robot.yaml``) and the scenario (default: ``exhibition_hall.scenario.yaml``),
+:func:`prepare_demo` loads the robot config and the scenario (default: the bundled pair of the
+world, :data:`DEMO_WORLDS`: ``exhibition_hall.robot.yaml`` and
+``exhibition_hall.scenario.yaml`` unless another world with a bundled demo is asked for, such
+as ``office_floor``; a world without one runs under the hall's pair with the world swapped),
 builds the simulated world with the scenario's crowd and kidnapping in place of the world's own
 events, and wires the simulator as the closed-loop input source of a
 :class:`~smartloc.runtime.Runtime`. The demo adds no logic of its own: the net's marking
@@ -16,25 +18,31 @@ run's figures, the story and its checks) and ``report.html``.
 
 Seeds: ``seed`` overrides the config's; the runtime derives every part's generator from it,
 and the simulator's seed is drawn from the source generator exactly as the ``simulator`` source
-of ``smartloc run`` draws it, so one seed replays the whole run.
+of ``smartloc run`` draws it, so one seed replays the whole run. ``sim_seed`` fixes the
+simulator's seed instead (``smartloc bench lem-demo`` runs two configs in the same simulated
+world that way). A scenario's ``start: random`` is drawn from the simulator's seed.
 """
 
 from __future__ import annotations
 
 import time
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
+
+import numpy as np
 
 from smartloc.demo.scenario import (
     DemoScenario,
     apply_scenario,
+    draw_start,
     load_scenario,
 )
-from smartloc.demo.story import Story, tell_story
+from smartloc.demo.story import LemContext, Story, tell_story
 from smartloc.errors import ConfigError
 from smartloc.registry import Registry, build_registry
 from smartloc.runtime import CycleRecord, LoadedConfig, Runtime, load_config
@@ -44,30 +52,57 @@ from smartloc.sim.source import SimulatorSource, SimulatorSourceOptions
 from smartloc.sim.world import SimWorld, load_world
 
 __all__ = [
+    "DEFAULT_WORLD",
+    "DEMO_WORLDS",
     "DemoResult",
     "DemoRun",
     "bundled_config_path",
     "bundled_scenario_path",
+    "lem_context",
     "prepare_demo",
     "run_demo",
 ]
 
-_CONFIG = "exhibition_hall.robot.yaml"
-_SCENARIO = "exhibition_hall.scenario.yaml"
+#: The world of ``smartloc demo`` without ``--world``.
+DEFAULT_WORLD = "exhibition_hall"
+
+#: Bundled worlds with a demo of their own: world name -> (robot config, scenario), files of
+#: this package. The hall: a crowd (Fig. 9), then a kidnapping; the office floor: LEM seeds MCL.
+DEMO_WORLDS: Mapping[str, tuple[str, str]] = MappingProxyType(
+    {
+        "exhibition_hall": ("exhibition_hall.robot.yaml", "exhibition_hall.scenario.yaml"),
+        "office_floor": ("office_floor.robot.yaml", "office_floor.scenario.yaml"),
+    }
+)
+
+#: Stream of the simulator's seed that a random start is drawn from.
+_START_STREAM = 0x57A27
 
 
 def _bundled(name: str) -> Path:
     return Path(str(resources.files("smartloc.demo").joinpath(name)))
 
 
-def bundled_config_path() -> Path:
-    """The robot config shipped with the demo (inside the package, so it works from a wheel)."""
-    return _bundled(_CONFIG)
+def _demo_world(world: str | None) -> str:
+    return world if world is not None and world in DEMO_WORLDS else DEFAULT_WORLD
 
 
-def bundled_scenario_path() -> Path:
-    """The scenario shipped with the demo: a crowd (Fig. 9), then a kidnapping."""
-    return _bundled(_SCENARIO)
+def bundled_config_path(world: str | None = None) -> Path:
+    """The robot config shipped with a world's demo (inside the package: works from a wheel).
+
+    Args:
+        world: A world of :data:`DEMO_WORLDS` (default, or any other name: the hall's).
+    """
+    return _bundled(DEMO_WORLDS[_demo_world(world)][0])
+
+
+def bundled_scenario_path(world: str | None = None) -> Path:
+    """The scenario shipped with a world's demo.
+
+    Args:
+        world: A world of :data:`DEMO_WORLDS` (default, or any other name: the hall's).
+    """
+    return _bundled(DEMO_WORLDS[_demo_world(world)][1])
 
 
 @dataclass
@@ -84,6 +119,7 @@ class DemoRun:
         sim_seed: The simulator's seed.
         config_path: The robot config file.
         scenario_path: The scenario file.
+        start: The robot's start pose (x m, y m, heading deg).
     """
 
     loaded: LoadedConfig
@@ -95,6 +131,7 @@ class DemoRun:
     sim_seed: int
     config_path: Path
     scenario_path: Path
+    start: tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -126,50 +163,79 @@ def _simulator_options(loaded: LoadedConfig) -> SimulatorSourceOptions:
     return opts
 
 
+def _check_people(loaded: LoadedConfig, opts: SimulatorSourceOptions, world: SimWorld) -> None:
+    most = world.model.people.max_count
+    if opts.people is not None and opts.people > most:
+        raise ConfigError.single(
+            f"the config asks for {opts.people} people but world {world.name!r} has room for"
+            f" 0..{most}",
+            file=str(loaded.path) if loaded.path is not None else "<config>",
+            path=("source", "options", "people"),
+            hint=f"give a config for this world (--config) with `people: {most}` or fewer",
+        )
+
+
 def prepare_demo(
-    config: str | Path | None = None,
+    config: str | Path | LoadedConfig | None = None,
     scenario: str | Path | None = None,
     *,
     world: str | None = None,
     seed: int | None = None,
+    sim_seed: int | None = None,
     registry: Registry | None = None,
 ) -> DemoRun:
     """Load the config and scenario and wire the closed loop.
 
     Args:
-        config: A robot config whose source is the simulator (default: the bundled one).
-        scenario: A scenario file (default: the bundled one).
+        config: A robot config file whose source is the simulator, or such a config already
+            resolved (default: the bundled one of ``world`` when it has a demo in
+            :data:`DEMO_WORLDS`, else the hall's).
+        scenario: A scenario file (default: the bundled one of the world the demo runs in,
+            i.e. ``world`` or else the config's, when it has a demo; else the hall's).
         world: A bundled world name or world file replacing the config's (default: keep it).
         seed: Overrides the config's seed.
+        sim_seed: Fixes the simulator's seed (default: the config's, else drawn from the
+            run's seed).
         registry: The plugins (default: :func:`smartloc.registry.build_registry`).
 
     Returns:
         The prepared run.
 
     Raises:
-        ConfigError: The config, the scenario or the world is invalid, or the config's source
-            is not the simulator (every problem located).
+        ConfigError: The config, the scenario or the world is invalid, the config's source
+            is not the simulator, or it asks for more people than the world holds (every
+            problem located).
         NetFileError: The config's net is invalid.
         PluginError: A part could not be built.
     """
     registry = registry if registry is not None else build_registry()
-    config_path = Path(config) if config is not None else bundled_config_path()
-    scenario_path = Path(scenario) if scenario is not None else bundled_scenario_path()
-    loaded = load_config(config_path, registry)
+    if isinstance(config, LoadedConfig):
+        loaded = config
+        config_path = loaded.path if loaded.path is not None else Path("<config>")
+    else:
+        config_path = Path(config) if config is not None else bundled_config_path(world)
+        loaded = load_config(config_path, registry)
     opts = _simulator_options(loaded)
     name = world if world is not None else opts.world
+    scenario_path = Path(scenario) if scenario is not None else bundled_scenario_path(name)
     candidate = Path(name)
     if world is None and not candidate.is_absolute():
         candidate = loaded.base_dir / candidate
     base = load_world(candidate if candidate.is_file() else name)
+    _check_people(loaded, opts, base)
     story_scenario = load_scenario(scenario_path, base)
-    sim_world = apply_scenario(base, story_scenario)
     run_seed = loaded.config.seed if seed is None else seed
-    sim_seed = (
-        opts.seed
-        if opts.seed is not None
-        else int(source_generator(loaded, run_seed).integers(0, 2**31 - 1))
-    )
+    if sim_seed is None:
+        sim_seed = (
+            opts.seed
+            if opts.seed is not None
+            else int(source_generator(loaded, run_seed).integers(0, 2**31 - 1))
+        )
+    start = None
+    if story_scenario.start == "random":
+        rng = np.random.default_rng(np.random.SeedSequence([sim_seed, _START_STREAM]))
+        start = draw_start(base, story_scenario.start_clearance_m, rng)
+    sim_world = apply_scenario(base, story_scenario, start)
     sim = Simulator(sim_world, opts.sim, seed=sim_seed, people=opts.people)
     cycles = max(1, round(story_scenario.duration_s * opts.sim.laser.rate_hz))
     source = SimulatorSource(sim, "scan", cycles)
@@ -184,11 +250,36 @@ def prepare_demo(
         sim_seed=sim_seed,
         config_path=config_path,
         scenario_path=scenario_path,
+        start=sim_world.model.robot.start,
+    )
+
+
+def lem_context(demo: DemoRun) -> LemContext | None:
+    """The subdivisions and seedings of a run with a ``seed`` behaviour (else ``None``).
+
+    Args:
+        demo: A prepared (or finished) demo.
+
+    Returns:
+        The world's convex subdivisions and the seedings so far, for the story's LEM chapter.
+    """
+    from smartloc_behaviours import SeedBehaviour
+
+    seeders = [p.obj for p, _ in demo.runtime.behaviours if isinstance(p.obj, SeedBehaviour)]
+    if not seeders:
+        return None
+    return LemContext(
+        subdivisions=tuple((c.id, c.polygon) for c in demo.world.cells),
+        seedings=tuple((cycle, region) for s in seeders for cycle, region, _ in s.seedings),
     )
 
 
 def _summary(
-    demo: DemoRun, story: Story, records: list[dict[str, Any]], seconds: float
+    demo: DemoRun,
+    story: Story,
+    records: list[dict[str, Any]],
+    seconds: float,
+    lem: LemContext | None,
 ) -> dict[str, Any]:
     sources: Counter[str] = Counter()
     faults = 0
@@ -207,6 +298,7 @@ def _summary(
         "config": str(demo.config_path),
         "scenario": str(demo.scenario_path),
         "net": str(demo.loaded.net_path),
+        "start": list(demo.start),
         "seconds": round(seconds, 3),
         "cycles_per_s": round(len(records) / seconds, 1) if seconds > 0 else None,
         "pose_sources": dict(sources),
@@ -215,6 +307,7 @@ def _summary(
         "bumps": sim.bumps,
         "kidnaps": sim.kidnaps,
         "story": story.to_json(),
+        **({} if lem is None else {"lem_context": lem.to_json()}),
     }
 
 
@@ -261,8 +354,9 @@ def run_demo(
         if run_dir is not None:
             run_dir.writer.close()
     seconds = time.perf_counter() - t0
-    story = tell_story(records, demo.scenario)
-    summary = _summary(demo, story, records, seconds)
+    lem = lem_context(demo)
+    story = tell_story(records, demo.scenario, lem)
+    summary = _summary(demo, story, records, seconds, lem)
     if run_dir is not None:
         files = run_dir.finish(
             records,

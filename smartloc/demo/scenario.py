@@ -11,8 +11,12 @@ every problem)::
     kidnaps:                      # the robot is carried elsewhere; odometry does not notice
       - {time_s: 50, to: [5.0, 28.5, 90]}
     judge: {tolerance_m: 0.5, localize_within_cycles: 40, recover_within_cycles: 60}
+    start: world                  # or random (drawn per seed), or [x, y, heading deg]
 
 The scenario replaces the world's own scripted events, so the story is the scenario's alone.
+``start: random`` puts the robot at a pose drawn from the simulator's seed: uniform over the
+world's free space at least ``start_clearance_m`` from any wall and, when the world has convex
+subdivisions, inside one of them, with a uniform heading (:func:`draw_start`).
 The judging thresholds are the issue's simulation bars; they are [S] for this project (issue
 6) and configurable here.
 """
@@ -23,9 +27,11 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Literal
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.errors import ConfigError, Diagnostic
+from smartloc.sim.geometry import point_in_polygon
 from smartloc.sim.world import CrowdEvent, KidnapEvent, SimWorld, build_world
 from smartloc.yamlfile import LocatedYaml, load_yaml, validate_located
 
@@ -35,6 +41,7 @@ __all__ = [
     "JudgeOptions",
     "KidnapSpec",
     "apply_scenario",
+    "draw_start",
     "load_scenario",
     "scenario_world_diagnostics",
 ]
@@ -88,6 +95,16 @@ class DemoScenario(_Model):
     crowds: tuple[CrowdSpec, ...] = Field((), description="Crowds gathering round the robot.")
     kidnaps: tuple[KidnapSpec, ...] = Field((), description="Kidnappings, in any order.")
     judge: JudgeOptions = Field(default_factory=JudgeOptions, description="The bars.")
+    start: Literal["world", "random"] | tuple[float, float, float] = Field(
+        "world",
+        description=(
+            "Where the robot starts: 'world' (the world file's robot start), 'random' (drawn"
+            " from the simulator's seed, see draw_start) or a pose (x m, y m, heading deg)."
+        ),
+    )
+    start_clearance_m: float = Field(
+        0.5, gt=0, description="A random start keeps at least this from any wall, metres [G]."
+    )
 
 
 def scenario_world_diagnostics(scenario: DemoScenario, world: SimWorld) -> list[Diagnostic]:
@@ -102,6 +119,17 @@ def scenario_world_diagnostics(scenario: DemoScenario, world: SimWorld) -> list[
     """
     out: list[Diagnostic] = []
     radius = world.model.robot.radius_m
+    if isinstance(scenario.start, tuple):
+        x, y, _ = scenario.start
+        if world.clearance_at(x, y) < radius:
+            out.append(
+                Diagnostic(
+                    f"start ({x}, {y}) is within the robot's radius ({radius} m) of a wall of"
+                    f" world {world.name!r}",
+                    path=("start",),
+                    hint="start the robot in free space (see `smartloc world render`)",
+                )
+            )
     for i, kidnap in enumerate(scenario.kidnaps):
         x, y, _ = kidnap.to
         if world.clearance_at(x, y) < radius:
@@ -139,12 +167,56 @@ def load_scenario(path: str | Path, world: SimWorld | None = None) -> DemoScenar
     return scenario
 
 
-def apply_scenario(world: SimWorld, scenario: DemoScenario) -> SimWorld:
+#: Candidate draws before a random start gives up (the free space is then too small).
+_START_TRIES = 100_000
+
+
+def draw_start(
+    world: SimWorld, clearance_m: float, rng: np.random.Generator
+) -> tuple[float, float, float]:
+    """A random start pose: uniform over the free space, clear of walls, inside a subdivision.
+
+    Args:
+        world: The world.
+        clearance_m: Least distance from any wall or obstacle, metres.
+        rng: The generator to draw from.
+
+    Returns:
+        ``(x m, y m, heading deg)``.
+
+    Raises:
+        ConfigError: No such pose was found (the clearance is too large for the world).
+    """
+    xmin, ymin, xmax, ymax = world.bounds
+    polys = [c.polygon for c in world.cells]
+    for _ in range(_START_TRIES):
+        x = float(xmin + (xmax - xmin) * rng.random())
+        y = float(ymin + (ymax - ymin) * rng.random())
+        if world.clearance_at(x, y) < clearance_m:
+            continue
+        if polys and not any(bool(point_in_polygon([[x, y]], p)[0]) for p in polys):
+            continue
+        return (x, y, float(rng.uniform(-180.0, 180.0)))
+    raise ConfigError.single(
+        f"no start pose {clearance_m} m clear of the walls in world {world.name!r}",
+        file=world.source or "<world>",
+        path=("start_clearance_m",),
+        hint="lower start_clearance_m in the scenario",
+    )
+
+
+def apply_scenario(
+    world: SimWorld,
+    scenario: DemoScenario,
+    start: tuple[float, float, float] | None = None,
+) -> SimWorld:
     """The world with its scripted events replaced by the scenario's.
 
     Args:
         world: A loaded world.
         scenario: The scenario.
+        start: The robot's start pose (x m, y m, heading deg) replacing the world's
+            (default: the scenario's fixed start, else the world's).
 
     Returns:
         A new world (the given one is unchanged).
@@ -160,5 +232,9 @@ def apply_scenario(world: SimWorld, scenario: DemoScenario) -> SimWorld:
         for c in scenario.crowds
     ]
     events.extend(KidnapEvent(kind="kidnap", time_s=k.time_s, to=k.to) for k in scenario.kidnaps)
-    model = world.model.model_copy(update={"events": events})
+    update: dict[str, object] = {"events": events}
+    pose = start if start is not None else scenario.start
+    if isinstance(pose, tuple):
+        update["robot"] = world.model.robot.model_copy(update={"start": pose})
+    model = world.model.model_copy(update=update)
     return build_world(model, source=world.source)

@@ -18,7 +18,14 @@ Chapters:
   of absolute poses published while the crowd stood round the robot that were wrong;
 - **kidnap** (one per kidnapping) — the first cycle after it, its detection (the first
   ``NotLocSucc`` from then on) and its recovery (the first right absolute pose after the
-  detection), with the cycles it took.
+  detection), with the cycles it took;
+- **lem** (only for a run with a ``seed`` behaviour, e.g. ``nets/lem_then_mcl.yaml``: the LEM
+  stage) — the first ``SubdivisionLocated`` and the subdivision LEM reported then (the
+  ``lem_best`` figure of ``lem_monitor``), the first seeding and its subdivision (what the
+  ``seed`` behaviour reports), each judged against the subdivision holding the true pose, the
+  first ``LocSucc`` and the first right absolute pose after the seeding, and the wrong absolute
+  poses before the first ``LocSucc``. This chapter also needs the world's subdivisions and the
+  seedings (a :class:`LemContext`; ``summary.json`` keeps both, so it can be told again).
 """
 
 from __future__ import annotations
@@ -28,12 +35,18 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+import numpy.typing as npt
+
 from smartloc.demo.scenario import DemoScenario
+from smartloc.sim.geometry import point_in_polygon
 
 __all__ = [
     "Check",
     "CrowdChapter",
     "KidnapChapter",
+    "LemChapter",
+    "LemContext",
     "StartChapter",
     "Story",
     "pose_error",
@@ -160,6 +173,92 @@ class KidnapChapter:
 
 
 @dataclass(frozen=True)
+class LemContext:
+    """What the LEM chapter needs beyond the records.
+
+    Attributes:
+        subdivisions: The world's convex subdivisions ``(id, (K, 2) polygon)`` in the LEM
+            set's order (``lem_best`` indexes them).
+        seedings: ``(cycle, subdivision id)`` of every seeding, in order (the ``seed``
+            behaviour's ``seedings``).
+    """
+
+    subdivisions: tuple[tuple[str, npt.NDArray[np.float64]], ...]
+    seedings: tuple[tuple[int, str], ...]
+
+    def holding(self, record: Record) -> str | None:
+        """The subdivision holding the record's true position (``None``: none, or no truth)."""
+        truth = (record.get("inputs") or {}).get("truth")
+        if truth is None:
+            return None
+        point = [[float(truth[0]), float(truth[1])]]
+        for sid, poly in self.subdivisions:
+            if bool(point_in_polygon(point, poly)[0]):
+                return sid
+        return None
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-ready mapping (subdivision ids only; the polygons are the world's)."""
+        return {
+            "subdivisions": [sid for sid, _ in self.subdivisions],
+            "seedings": [list(s) for s in self.seedings],
+        }
+
+
+@dataclass(frozen=True)
+class LemChapter:
+    """LEM locates the subdivision, MCL is seeded in it, LocSucc hands over.
+
+    Attributes:
+        located: First cycle raising ``SubdivisionLocated`` (``None``: never).
+        located_region: The subdivision LEM reported at ``located``.
+        located_truth: The subdivision holding the true pose at ``located``.
+        seeded: Cycle of the first seeding (``None``: never, e.g. LocSucc came first).
+        seeded_region: The subdivision MCL was seeded in.
+        seeded_truth: The subdivision holding the true pose at ``seeded``.
+        seedings: How many seedings the run had.
+        locsucc_after_seeding: First ``LocSucc`` after ``seeded``.
+        right_absolute_after_seeding: First right absolute pose after ``seeded``.
+        first_locsucc: First ``LocSucc`` of the run.
+        wrong_absolute_before_locsucc: Wrong absolute poses before ``first_locsucc``.
+    """
+
+    located: int | None
+    located_region: str | None
+    located_truth: str | None
+    seeded: int | None
+    seeded_region: str | None
+    seeded_truth: str | None
+    seedings: int
+    locsucc_after_seeding: int | None
+    right_absolute_after_seeding: int | None
+    first_locsucc: int | None
+    wrong_absolute_before_locsucc: int
+
+    @property
+    def located_right(self) -> bool | None:
+        """Whether LEM's subdivision at ``located`` held the robot (``None``: not located)."""
+        if self.located is None:
+            return None
+        return self.located_region is not None and self.located_region == self.located_truth
+
+    @property
+    def seeded_right(self) -> bool | None:
+        """Whether MCL was seeded in the subdivision holding the robot (``None``: no seeding)."""
+        if self.seeded is None:
+            return None
+        return self.seeded_region is not None and self.seeded_region == self.seeded_truth
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-ready mapping (with ``located_right`` and ``seeded_right``)."""
+        return {
+            **self.__dict__,
+            "located_right": self.located_right,
+            "seeded_right": self.seeded_right,
+        }
+
+
+@dataclass(frozen=True)
 class Story:
     """The whole story of a run and its checks.
 
@@ -172,6 +271,7 @@ class Story:
         wrong_absolute: Of those, the ones off by more than the tolerance.
         median_absolute_error_m: Median error of the absolute poses, metres.
         checks: The judged facts (the story happened, the bars hold).
+        lem: The LEM stage (``None``: the run had none).
     """
 
     cycles: int
@@ -182,6 +282,7 @@ class Story:
     wrong_absolute: int
     median_absolute_error_m: float | None
     checks: tuple[Check, ...] = field(default_factory=tuple)
+    lem: LemChapter | None = None
 
     @property
     def ok(self) -> bool:
@@ -198,6 +299,7 @@ class Story:
             "absolute_cycles": self.absolute_cycles,
             "wrong_absolute": self.wrong_absolute,
             "median_absolute_error_m": self.median_absolute_error_m,
+            "lem": None if self.lem is None else self.lem.to_json(),
             "ok": self.ok,
             "checks": [c.to_json() for c in self.checks],
         }
@@ -257,6 +359,71 @@ def _kidnap_chapter(
     )
 
 
+def _lem_best(record: Record, context: LemContext) -> str | None:
+    j = (record.get("figures") or {}).get("lem_best")
+    if j is None or not 0 <= int(j) < len(context.subdivisions):
+        return None
+    return context.subdivisions[int(j)][0]
+
+
+def _lem_chapter(records: Sequence[Record], context: LemContext, tolerance: float) -> LemChapter:
+    by_cycle = {int(r["cycle"]): r for r in records}
+    located = _first(records, lambda r: "SubdivisionLocated" in r.get("events", ()))
+    seeded, seeded_region = context.seedings[0] if context.seedings else (None, None)
+    after = [] if seeded is None else [r for r in records if int(r["cycle"]) > seeded]
+    first_locsucc = _first(records, lambda r: "LocSucc" in r.get("events", ()))
+    before = [r for r in records if first_locsucc is None or int(r["cycle"]) < first_locsucc]
+    at_located = by_cycle.get(located) if located is not None else None
+    at_seeded = by_cycle.get(seeded) if seeded is not None else None
+    return LemChapter(
+        located=located,
+        located_region=None if at_located is None else _lem_best(at_located, context),
+        located_truth=None if at_located is None else context.holding(at_located),
+        seeded=seeded,
+        seeded_region=seeded_region,
+        seeded_truth=None if at_seeded is None else context.holding(at_seeded),
+        seedings=len(context.seedings),
+        locsucc_after_seeding=_first(after, lambda r: "LocSucc" in r.get("events", ())),
+        right_absolute_after_seeding=_first(after, lambda r: _right(r, tolerance)),
+        first_locsucc=first_locsucc,
+        wrong_absolute_before_locsucc=sum(
+            _absolute(r) and not _right(r, tolerance) for r in before
+        ),
+    )
+
+
+def _lem_checks(lem: LemChapter) -> list[Check]:
+    right = {None: "", True: " (right)", False: " (wrong)"}
+    return [
+        Check(
+            "lem.located",
+            lem.located is not None,
+            f"SubdivisionLocated at cycle {lem.located}: {lem.located_region}"
+            f"{right[lem.located_right]}, robot in {lem.located_truth}",
+        ),
+        Check(
+            "lem.seeded",
+            lem.seeded is not None,
+            f"MCL seeded at cycle {lem.seeded} in {lem.seeded_region}"
+            f"{right[lem.seeded_right]}, robot in {lem.seeded_truth}"
+            if lem.seeded is not None
+            else f"never seeded (first LocSucc at cycle {lem.first_locsucc}, before LEM located)",
+        ),
+        Check(
+            "lem.locsucc_after_seeding",
+            lem.locsucc_after_seeding is not None,
+            f"LocSucc at cycle {lem.locsucc_after_seeding} after the seeding, right absolute"
+            f" pose at {lem.right_absolute_after_seeding}",
+        ),
+        Check(
+            "lem.no_absolute_before_locsucc",
+            lem.wrong_absolute_before_locsucc == 0,
+            f"{lem.wrong_absolute_before_locsucc} wrong absolute poses before the first LocSucc"
+            f" (cycle {lem.first_locsucc})",
+        ),
+    ]
+
+
 def _checks(story: Story, scenario: DemoScenario) -> tuple[Check, ...]:
     judge = scenario.judge
     out: list[Check] = []
@@ -308,15 +475,21 @@ def _checks(story: Story, scenario: DemoScenario) -> tuple[Check, ...]:
                 f" {judge.recover_within_cycles})",
             )
         )
+    if story.lem is not None:
+        out.extend(_lem_checks(story.lem))
     return tuple(out)
 
 
-def tell_story(records: Sequence[Record], scenario: DemoScenario) -> Story:
+def tell_story(
+    records: Sequence[Record], scenario: DemoScenario, lem: LemContext | None = None
+) -> Story:
     """Read the story of a run from its cycle records.
 
     Args:
         records: The cycle records in JSON form, in cycle order (header lines excluded).
         scenario: The scenario the run followed.
+        lem: The subdivisions and seedings of a run with a LEM stage (``None``: no LEM
+            chapter).
 
     Returns:
         The story with its checks.
@@ -349,5 +522,6 @@ def tell_story(records: Sequence[Record], scenario: DemoScenario) -> Story:
         absolute_cycles=len(absolute),
         wrong_absolute=sum(not _right(r, tol) for r in absolute),
         median_absolute_error_m=None if median is None else round(median, 4),
+        lem=None if lem is None else _lem_chapter(records, lem, tol),
     )
     return Story(**{**story.__dict__, "checks": _checks(story, scenario)})

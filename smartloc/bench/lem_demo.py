@@ -1,0 +1,331 @@
+"""``smartloc bench lem-demo``: does LEM seeding halve the time to absolute localization?
+
+Issue 8's bar: "With LEM seeding, the time to absolute localization in office_floor is at
+least halved against MCL started over the whole map, on the same seeds." For every seed the
+office-floor demo (:data:`smartloc.demo.DEMO_WORLDS`, or ``--config``/``--scenario``) runs
+twice in the same simulated world (the same simulator seed, so the same start pose, people and
+sensor noise):
+
+- **lem** — the config as it is: ``nets/lem_then_mcl.yaml``, the ``lem`` localizer and
+  ``lem_monitor`` locate the subdivision and the ``seed`` behaviour seeds MCL inside it;
+- **global** — the same config without the LEM stage (:func:`without_lem_stage`: the net
+  ``smart_localization``, no ``lem`` localizer, no ``lem_monitor``, no ``seed`` behaviour), so
+  MCL starts with the same samples over the whole map's free space, the same sample counts
+  and the same sensor model; only the seeding differs.
+
+The time to absolute localization is the first cycle publishing a *right* absolute pose
+(``pose_source: localizer`` within the scenario's ``judge.tolerance_m`` of the truth; the
+story's ``start.first_right_absolute``); a run that never gets one counts as the run's length
+(a censored value, flagged). The bar holds when the median over the seeds with LEM is at most
+half the median without (``ratio <= 0.5``); the result also gives how often the located and
+the seeded subdivision were right, and the wrong absolute poses of both variants.
+Wall-clock seconds are measured on whatever load the machine has (see the envelope).
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import click
+import yaml
+
+from smartloc.bench._timing import result_envelope
+from smartloc.cli._common import (
+    EXIT_CHECK_FAILED,
+    emit_json,
+    err_console,
+    format_option,
+    out_console,
+)
+
+__all__ = [
+    "BAR_RATIO",
+    "LEM_BEHAVIOURS",
+    "LEM_LOCALIZERS",
+    "LEM_MONITORS",
+    "command",
+    "judge_pairs",
+    "run_lem_demo_bench",
+    "without_lem_stage",
+]
+
+#: The bar: the median time with LEM seeding at most this share of the median without.
+BAR_RATIO = 0.5
+
+#: Plugins that make up the LEM stage of a robot config (removed for the global run).
+LEM_LOCALIZERS = ("lem",)
+LEM_MONITORS = ("lem_monitor",)
+LEM_BEHAVIOURS = ("seed",)
+
+
+def without_lem_stage(config: str | Path, registry: Any, net: str = "smart_localization") -> Any:
+    """The robot config without its LEM stage: MCL started over the whole map.
+
+    Removes the ``lem`` localizers, the ``lem_monitor`` monitors and the ``seed`` behaviours
+    and runs ``net`` instead of the config's; everything else (the source, MCL's options, the
+    other monitors and behaviours, the seed) is kept. Relative paths still resolve against the
+    config's folder.
+
+    Args:
+        config: A robot config file with a LEM stage.
+        registry: The plugins (:func:`smartloc.registry.build_registry`).
+        net: The net of the global run (a shipped net name or a path).
+
+    Returns:
+        The resolved :class:`~smartloc.runtime.LoadedConfig`.
+
+    Raises:
+        ConfigError: The config is invalid, or has no LEM stage to remove.
+    """
+    from smartloc.errors import ConfigError
+    from smartloc.runtime.config import resolve_config
+    from smartloc.yamlfile import load_yaml
+
+    path = Path(config)
+    doc = load_yaml(path, error_cls=ConfigError)
+    data = dict(doc.data)
+
+    def keep(key: str, plugins: tuple[str, ...]) -> list[Any]:
+        parts = list(data.get(key) or [])
+        return [p for p in parts if not (isinstance(p, dict) and p.get("plugin") in plugins)]
+
+    removed = {
+        "localizers": keep("localizers", LEM_LOCALIZERS),
+        "monitors": keep("monitors", LEM_MONITORS),
+        "behaviours": keep("behaviours", LEM_BEHAVIOURS),
+    }
+    if all(len(removed[k]) == len(data.get(k) or []) for k in removed):
+        raise ConfigError.single(
+            "the config has no LEM stage (no lem localizer, lem_monitor or seed behaviour)",
+            file=str(path),
+            hint="give the office-floor demo's config (smartloc/demo/office_floor.robot.yaml)",
+        )
+    data.update(removed)
+    data["net"] = net
+    text = yaml.safe_dump(data, sort_keys=False)
+    derived = load_yaml(text, filename=f"{path} (without the LEM stage)", error_cls=ConfigError)
+    return resolve_config(derived, registry, path=path)
+
+
+def _median(values: list[float]) -> float | None:
+    return float(statistics.median(values)) if values else None
+
+
+def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
+    """Medians, ratio and bar over per-seed pairs (as :func:`run_lem_demo_bench` collects).
+
+    Args:
+        pairs: One mapping per seed with ``lem`` and ``global`` mappings holding
+            ``time_to_absolute`` (cycles; censored runs carry the run's length), ``censored``
+            and ``wrong_absolute``, and ``lem`` also ``located_right`` and ``seeded_right``
+            (``None``: not located / not seeded).
+
+    Returns:
+        ``{"median_lem", "median_global", "ratio", "required_ratio", "ok", ...}``.
+    """
+    lem = [float(p["lem"]["time_to_absolute"]) for p in pairs]
+    glob = [float(p["global"]["time_to_absolute"]) for p in pairs]
+    m_lem, m_glob = _median(lem), _median(glob)
+    ratio = None if m_lem is None or not m_glob else round(m_lem / m_glob, 3)
+    located = [p["lem"]["located_right"] for p in pairs if p["lem"]["located_right"] is not None]
+    seeded = [p["lem"]["seeded_right"] for p in pairs if p["lem"]["seeded_right"] is not None]
+    return {
+        "seeds": len(pairs),
+        "median_lem": m_lem,
+        "median_global": m_glob,
+        "ratio": ratio,
+        "required_ratio": BAR_RATIO,
+        "ok": ratio is not None and ratio <= BAR_RATIO,
+        "lem_faster": sum(a < b for a, b in zip(lem, glob, strict=True)),
+        "lem_slower": sum(a > b for a, b in zip(lem, glob, strict=True)),
+        "never_lem": sum(p["lem"]["censored"] for p in pairs),
+        "never_global": sum(p["global"]["censored"] for p in pairs),
+        "located": len(located),
+        "located_right": sum(located),
+        "seeded": len(seeded),
+        "seeded_right": sum(seeded),
+        "wrong_absolute_lem": sum(p["lem"]["wrong_absolute"] for p in pairs),
+        "wrong_absolute_global": sum(p["global"]["wrong_absolute"] for p in pairs),
+    }
+
+
+def _variant(result: Any, seconds: float) -> dict[str, Any]:
+    story = result.story
+    first = story.start.first_right_absolute
+    row: dict[str, Any] = {
+        "time_to_absolute": story.cycles if first is None else first,
+        "censored": first is None,
+        "first_right_absolute": first,
+        "first_locsucc": story.start.first_locsucc,
+        "first_absolute": story.start.first_absolute,
+        "wrong_absolute": story.wrong_absolute,
+        "wrong_absolute_before_right": sum(
+            r["pose_source"] == "localizer" and (first is None or int(r["cycle"]) < first)
+            for r in result.records
+        ),
+        "seconds": round(seconds, 3),
+    }
+    if story.lem is not None:
+        lem = story.lem
+        row.update(
+            located_at=lem.located,
+            located_region=lem.located_region,
+            located_truth=lem.located_truth,
+            located_right=lem.located_right,
+            seeded_at=lem.seeded,
+            seeded_region=lem.seeded_region,
+            seeded_truth=lem.seeded_truth,
+            seeded_right=lem.seeded_right,
+            locsucc_after_seeding=lem.locsucc_after_seeding,
+        )
+    return row
+
+
+def run_lem_demo_bench(
+    seeds: int,
+    first: int,
+    config: Path | None = None,
+    scenario: Path | None = None,
+    duration_s: float | None = None,
+    on_seed: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Run the office-floor demo with and without LEM seeding for each seed.
+
+    Args:
+        seeds: How many seeds.
+        first: The first seed.
+        config: Robot config with a LEM stage (default: the office floor's bundled one).
+        scenario: Scenario (default: the office floor's bundled one).
+        duration_s: Run only this many simulated seconds (default: the scenario's).
+        on_seed: Called with each seed's pair (progress).
+
+    Returns:
+        The JSON-ready benchmark result (``results.bar.ok`` says whether the bar holds).
+
+    Raises:
+        ConfigError: A file is invalid, or the config has no LEM stage.
+    """
+    from smartloc.demo import prepare_demo, run_demo
+    from smartloc.demo.run import bundled_config_path, bundled_scenario_path
+    from smartloc.registry import build_registry
+
+    registry = build_registry()
+    config_path = config if config is not None else bundled_config_path("office_floor")
+    scenario_path = scenario if scenario is not None else bundled_scenario_path("office_floor")
+    baseline = without_lem_stage(config_path, registry)
+    pairs: list[dict[str, Any]] = []
+    t_all = time.perf_counter()
+    for seed in range(first, first + seeds):
+        lem_demo = prepare_demo(config_path, scenario_path, seed=seed, registry=registry)
+        glob_demo = prepare_demo(
+            baseline, scenario_path, seed=seed, sim_seed=lem_demo.sim_seed, registry=registry
+        )
+        row: dict[str, Any] = {
+            "seed": seed,
+            "sim_seed": lem_demo.sim_seed,
+            "start": list(lem_demo.start),
+        }
+        for name, demo in (("lem", lem_demo), ("global", glob_demo)):
+            if duration_s is not None:
+                demo.cycles = max(1, min(demo.cycles, round(duration_s * _rate(demo))))
+            t0 = time.perf_counter()
+            result = run_demo(demo)
+            row[name] = _variant(result, time.perf_counter() - t0)
+            row["cycles"] = result.story.cycles
+        pairs.append(row)
+        if on_seed is not None:
+            on_seed(row)
+    total = time.perf_counter() - t_all
+    return result_envelope(
+        "lem-demo",
+        {"pairs": pairs, "bar": judge_pairs(pairs), "seconds": round(total, 3)},
+        params={
+            "seeds": seeds,
+            "first": first,
+            "config": str(config) if config else "bundled office_floor",
+            "scenario": str(scenario) if scenario else "bundled office_floor",
+            "duration_s": duration_s,
+        },
+        notes=[
+            "bar (issue 8): median cycles to the first right absolute pose with LEM seeding <="
+            " 0.5 x the median with MCL started over the whole map, on the same seeds",
+            "a run without a right absolute pose counts as its length (censored)",
+            "wall-clock seconds on a shared machine; see the envelope's load average",
+        ],
+    )
+
+
+def _rate(demo: Any) -> float:
+    opts = demo.loaded.source.options
+    return float(opts.sim.laser.rate_hz)
+
+
+@click.command()
+@click.option("--seeds", type=click.IntRange(min=1), default=20, show_default=True,
+              help="How many seeds to run (each twice: with and without LEM).")  # fmt: skip
+@click.option("--first", type=click.IntRange(min=0), default=1, show_default=True,
+              help="The first seed.")  # fmt: skip
+@click.option("--config", type=click.Path(path_type=Path, dir_okay=False),
+              help="Robot config with a LEM stage (default: the office-floor demo's).")  # fmt: skip
+@click.option("--scenario", type=click.Path(path_type=Path, dir_okay=False),
+              help="Scenario file (default: the office-floor demo's).")  # fmt: skip
+@click.option("--duration", "duration_s", type=click.FloatRange(min=0.1),
+              help="Simulated seconds per run (default: the scenario's).")  # fmt: skip
+@format_option
+@click.pass_context
+def command(
+    ctx: click.Context,
+    seeds: int,
+    first: int,
+    config: Path | None,
+    scenario: Path | None,
+    duration_s: float | None,
+    fmt: str,
+) -> None:
+    """LEM seeding against MCL over the whole map, same seeds (exit 1 when the bar fails).
+
+    The bar: median cycles to the first right absolute pose with LEM seeding at most half
+    the median without it.
+
+    \b
+    Examples:
+      smartloc bench lem-demo --seeds 20 --format json > lem_demo.json
+      smartloc bench lem-demo --seeds 2 --duration 10
+    """
+    err = err_console()
+
+    def progress(row: dict[str, Any]) -> None:
+        if fmt == "text":
+            a, b = row["lem"], row["global"]
+            mark = {None: "-", True: "right", False: "wrong"}
+            err.print(
+                f"seed {row['seed']}: with LEM {a['time_to_absolute']}"
+                f"{'+' if a['censored'] else ''} cycles (seeded {mark[a.get('seeded_right')]}),"
+                f" global {b['time_to_absolute']}{'+' if b['censored'] else ''} cycles"
+            )
+
+    result = run_lem_demo_bench(seeds, first, config, scenario, duration_s, on_seed=progress)
+    bar = result["results"]["bar"]
+    if fmt == "json":
+        emit_json(result)
+    else:
+        console = out_console()
+        mark = "[green]ok[/]" if bar["ok"] else "[red]FAIL[/]"
+        console.print(
+            f"median cycles to a right absolute pose: {bar['median_lem']} with LEM seeding,"
+            f" {bar['median_global']} without; ratio {bar['ratio']} (bar <= {BAR_RATIO})"
+            f" {mark}",
+            markup=True,
+        )
+        console.print(
+            f"located right {bar['located_right']} of {bar['located']}, seeded right"
+            f" {bar['seeded_right']} of {bar['seeded']}; wrong absolute poses"
+            f" {bar['wrong_absolute_lem']} with LEM, {bar['wrong_absolute_global']} without"
+        )
+        console.print(f"{2 * bar['seeds']} runs in {result['results']['seconds']:.1f} s")
+    if not bar["ok"]:
+        ctx.exit(EXIT_CHECK_FAILED)

@@ -1,0 +1,84 @@
+"""``smartloc bench lem-demo``: the global run is the same config without the LEM stage, the
+bar's arithmetic, and the JSON of a tiny run through the CLI."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+from click.testing import CliRunner
+
+from smartloc.bench.lem_demo import BAR_RATIO, judge_pairs, without_lem_stage
+from smartloc.cli import main
+from smartloc.demo import bundled_config_path, prepare_demo
+from smartloc.errors import ConfigError
+from smartloc.registry import build_registry
+
+
+def test_the_global_run_drops_only_the_lem_stage() -> None:
+    registry = build_registry()
+    office = bundled_config_path("office_floor")
+    lem = prepare_demo(office, seed=5, registry=registry)
+    glob = without_lem_stage(office, registry)
+    assert glob.net.name == "smart_localization" and lem.loaded.net.name == "lem_then_mcl"
+    assert [p.name for p in glob.localizers] == ["mcl", "dead_reckoning"]
+    assert [p.name for p in glob.monitors] == ["smart_monitors"]
+    names = [p.name for p in lem.loaded.behaviours]
+    assert [p.name for p in glob.behaviours] == [n for n in names if n != "seed"]
+    # MCL, its sensor model and the simulator options are the same objects' values
+    assert glob.localizers[0].options == lem.loaded.localizers[0].options
+    assert glob.monitors[0].options == lem.loaded.monitors[0].options
+    assert glob.source.options == lem.loaded.source.options
+    assert glob.base_dir == lem.loaded.base_dir
+    paired = prepare_demo(glob, seed=5, sim_seed=lem.sim_seed, registry=registry)
+    assert paired.start == lem.start and paired.sim_seed == lem.sim_seed
+
+
+def test_a_config_without_a_lem_stage_is_refused() -> None:
+    with pytest.raises(ConfigError, match="no LEM stage"):
+        without_lem_stage(bundled_config_path(), build_registry())
+
+
+def _pair(lem: int, glob: int, seeded: bool | None, *, censored: bool = False) -> dict[str, Any]:
+    return {
+        "lem": {
+            "time_to_absolute": lem,
+            "censored": censored,
+            "wrong_absolute": 1,
+            "located_right": seeded,
+            "seeded_right": seeded,
+        },
+        "global": {"time_to_absolute": glob, "censored": False, "wrong_absolute": 2},
+    }
+
+
+def test_judge_pairs_medians_ratio_and_bar() -> None:
+    pairs = [_pair(10, 40, True), _pair(20, 50, False), _pair(400, 30, None, censored=True)]
+    bar = judge_pairs(pairs)
+    assert (bar["median_lem"], bar["median_global"]) == (20.0, 40.0)
+    assert bar["ratio"] == 0.5 and bar["required_ratio"] == BAR_RATIO and bar["ok"]
+    assert (bar["lem_faster"], bar["lem_slower"], bar["never_lem"]) == (2, 1, 1)
+    assert (bar["seeded"], bar["seeded_right"]) == (2, 1)
+    assert (bar["wrong_absolute_lem"], bar["wrong_absolute_global"]) == (3, 6)
+    slower = judge_pairs([_pair(30, 40, True)])
+    assert slower["ratio"] == 0.75 and not slower["ok"]
+
+
+def test_tiny_run_gives_pure_json_with_both_variants(tmp_path: Path) -> None:
+    runner = CliRunner()
+    args = ["bench", "lem-demo", "--seeds", "1", "--first", "2", "--duration", "2"]
+    result = runner.invoke(main, [*args, "--format", "json"])
+    assert result.exit_code in (0, 1), result.output
+    doc = json.loads(result.stdout)
+    assert doc["name"] == "lem-demo"
+    (pair,) = doc["results"]["pairs"]
+    assert pair["seed"] == 2 and pair["cycles"] == 20
+    for variant in ("lem", "global"):
+        row = pair[variant]
+        assert 1 <= row["time_to_absolute"] <= 20
+        assert row["censored"] == (row["first_right_absolute"] is None)
+    assert "seeded_right" in pair["lem"] and "seeded_right" not in pair["global"]
+    bar = doc["results"]["bar"]
+    assert bar["seeds"] == 1 and result.exit_code == (0 if bar["ok"] else 1)
