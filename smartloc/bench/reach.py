@@ -2,24 +2,31 @@
 
 For each model the whole :func:`~smartloc.net.reachability.explore` call is timed on a
 compiled net (structural bounds from P-invariants, the firing tables, the numba BFS, trimming
-the arrays; nothing is cached between calls); the state and edge counts are checked against
-the contest's oracle (``expected.csv``). SNAKES's ``StateGraph`` builds the same graphs for
-the models it finishes in reasonable time. Both sides are timed the same way: one untimed
-warm-up of each in the process (smartloc: loading the compiled kernels; SNAKES: a first
-build), then ``repeat`` timed runs per model, of which the median and the minimum are
-reported; the ratio is SNAKES's median over smartloc's. Neither side's net conversion
-(``compile_net``, ``to_snakes``) is timed. The exploration is single-threaded (one core); the
-peak resident memory of the benchmark process is reported as an upper bound of the
-exploration's memory.
+the arrays; nothing is cached between calls, every run builds its graph from scratch); the
+state and edge counts are checked against the contest's oracle (``expected.csv``). SNAKES's
+``StateGraph`` builds the same graphs for the models it finishes in reasonable time.
+
+Both sides are timed the same way: one untimed warm-up of each in the process (smartloc:
+loading the compiled kernels; SNAKES: a first build); then per model one untimed run whose
+time sets ``number``, the runs per sample, so a sample lasts at least
+``min_sample_seconds`` (timeit's rule: a 0.2 ms exploration is averaged over a few hundred
+runs, a 0.2 s SNAKES build is one run); then ``repeat`` samples, each the mean of ``number``
+back-to-back runs, of which the median and the minimum are reported. The ratio is SNAKES's
+median over smartloc's, on wall-clock and on CPU time. Neither side's net conversion
+(``compile_net``, ``to_snakes``) is in those times; both are reported apart. The exploration
+is single-threaded (one core); the peak resident memory of the benchmark process is reported
+as an upper bound of the exploration's memory.
 """
 
 from __future__ import annotations
 
 import csv
+import math
 import resource
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -70,7 +77,13 @@ class ReachBenchOptions(BaseModel):
     snakes_models: tuple[str, ...] = Field(
         DEFAULT_SNAKES_MODELS, description="Models also built with SNAKES StateGraph."
     )
-    repeat: int = Field(3, ge=1, description="Timed explorations per model (count).")
+    repeat: int = Field(3, ge=1, description="Timed samples per model and side (count).")
+    min_sample_seconds: float = Field(
+        0.05,
+        ge=0.0,
+        description="Shortest sample (s): a sample is the mean of as many back-to-back runs"
+        " as its warm-up run says fit in this time [G]; 0 gives one run per sample.",
+    )
 
 
 def _expected(pnml_dir: Path) -> dict[str, dict[str, str]]:
@@ -96,57 +109,82 @@ def _peak_rss_mb() -> float:
     return float(peak) / (1024.0 * 1024.0 if sys.platform == "darwin" else 1024.0)
 
 
-def _time_model(cnet: Any, repeat: int) -> tuple[list[float], list[float], Any]:
+@dataclass
+class _Samples:
+    """Timed runs of one side on one model: ``repeat`` samples of ``number`` runs each."""
+
+    wall: list[float]
+    cpu: list[float]
+    number: int
+    warmup_seconds: float
+    result: Any
+
+
+def _sampled(
+    one_run: Callable[[], tuple[float, float, Any]], repeat: int, min_sample_seconds: float
+) -> _Samples:
+    """Time ``one_run`` the way both sides of the benchmark are timed.
+
+    One untimed warm-up run, whose time also sets ``number`` (runs per sample) so a sample
+    lasts at least ``min_sample_seconds`` (timeit's rule); then ``repeat`` samples, each the
+    mean of ``number`` back-to-back runs. ``one_run`` times itself (so set-up it does before
+    the timed part, such as converting the net, is not counted) and returns
+    ``(wall s, CPU s, result)``; every run starts from scratch.
+    """
+    warm_wall, _, result = one_run()
+    result = None
+    number = max(1, math.ceil(min_sample_seconds / max(warm_wall, 1e-9)))
+    wall, cpu = [], []
+    for _ in range(repeat):
+        w_sum = c_sum = 0.0
+        for _ in range(number):
+            result = None  # free the previous result before building the next
+            w, c, result = one_run()
+            w_sum += w
+            c_sum += c
+        wall.append(w_sum / number)
+        cpu.append(c_sum / number)
+    return _Samples(wall, cpu, number, warm_wall, result)
+
+
+def _explore_run(cnet: Any) -> Callable[[], tuple[float, float, Any]]:
     from smartloc.net.reachability import explore
 
-    wall, cpu = [], []
-    graph = None
-    for _ in range(repeat):
-        graph = None  # free the previous graph before building the next
+    def run() -> tuple[float, float, Any]:
         t0, c0 = time.perf_counter(), time.process_time()
         graph = explore(cnet)
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
-    return wall, cpu, graph
+        return time.perf_counter() - t0, time.process_time() - c0, graph
+
+    return run
 
 
-def _time_compile(net: Any, repeat: int) -> list[float]:
-    """``repeat`` timed ``compile_net`` calls (reported, not part of the explore timing)."""
+def _compile_run(net: Any) -> Callable[[], tuple[float, float, Any]]:
     from smartloc.net.compiled import compile_net
 
-    wall = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
+    def run() -> tuple[float, float, Any]:
+        t0, c0 = time.perf_counter(), time.process_time()
         compile_net(net)
-        wall.append(time.perf_counter() - t0)
-    return wall
+        return time.perf_counter() - t0, time.process_time() - c0, None
+
+    return run
 
 
-def _time_snakes(net: Any, repeat: int) -> tuple[list[float], list[float], list[float], int]:
-    """``repeat`` timed ``StateGraph(...).build()`` runs on one converted net.
-
-    Returns:
-        ``(wall, cpu, to_snakes wall, states)``: per-run seconds of the build (wall-clock and
-        CPU), of the conversion before it, and the number of states.
-    """
+def _snakes_run(net: Any, converted: list[float]) -> Callable[[], tuple[float, float, Any]]:
+    """One ``StateGraph(...).build()`` on a fresh conversion (its time goes to ``converted``)."""
     from snakes.nets import StateGraph
 
     from smartloc.net.snakes_bridge import to_snakes
 
-    wall, cpu, convert = [], [], []
-    n_states = 0
-    for _ in range(repeat):
+    def run() -> tuple[float, float, Any]:
         t0 = time.perf_counter()
         snet = to_snakes(net)  # a fresh net each run: StateGraph fires on it
-        convert.append(time.perf_counter() - t0)
+        converted.append(time.perf_counter() - t0)
         t0, c0 = time.perf_counter(), time.process_time()
         sg = StateGraph(snet)
         sg.build()
-        wall.append(time.perf_counter() - t0)
-        cpu.append(time.process_time() - c0)
-        n_states = len(sg)
-        del sg
-    return wall, cpu, convert, n_states
+        return time.perf_counter() - t0, time.process_time() - c0, len(sg)
+
+    return run
 
 
 def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
@@ -174,17 +212,20 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
     snakes_warmup_s = None
     if options.snakes_models:
         t0 = time.perf_counter()
-        _time_snakes(warm, 1)
+        _snakes_run(warm, [])()
         snakes_warmup_s = round(time.perf_counter() - t0, 3)
 
+    per_sample = options.min_sample_seconds
     models: dict[str, Any] = {}
     ours: dict[str, float] = {}
     for model in dict.fromkeys([*options.models, *options.snakes_models]):
         net = _load(options.pnml_dir, model)
-        compile_s = float(np.median(_time_compile(net, options.repeat)))
-        cnet = compile_net(net)
-        wall, cpu, graph = _time_model(cnet, options.repeat)
-        stats = stats_from_samples(wall)
+        compiled = _sampled(_compile_run(net), options.repeat, per_sample)
+        compile_s = float(np.median(compiled.wall))
+        timed = _sampled(_explore_run(compile_net(net)), options.repeat, per_sample)
+        graph = timed.result
+        wall, cpu = timed.wall, timed.cpu
+        stats = stats_from_samples(wall, number=timed.number)
         seconds = stats.median_us * 1e-6
         cpu_seconds = float(np.median(cpu))
         ours[model] = seconds
@@ -213,14 +254,21 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
             "bytes_per_edge": round(edge_bytes / max(1, graph.n_edges), 2),
             "graph_mb": round((stored + edge_bytes) / 2**20, 2),
             "repeat": options.repeat,
+            "number": timed.number,
             "seconds_samples": [round(x, 6) for x in wall],
+            "cpu_seconds_samples": [round(x, 6) for x in cpu],
+            "warmup_seconds": round(timed.warmup_seconds, 6),
             "compile_seconds_median": round(compile_s, 6),
         }
-        del graph
+        del graph, timed
 
     snakes: dict[str, Any] = {}
     for model in options.snakes_models:
-        wall, cpu, convert, n = _time_snakes(_load(options.pnml_dir, model), options.repeat)
+        convert: list[float] = []
+        timed = _sampled(
+            _snakes_run(_load(options.pnml_dir, model), convert), options.repeat, per_sample
+        )
+        wall, cpu, n = timed.wall, timed.cpu, int(timed.result)
         convert_s = float(np.median(convert))
         snakes_s = float(np.median(wall))
         snakes_min = min(wall)
@@ -233,6 +281,9 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
             "snakes_cpu_seconds": round(snakes_cpu, 4),
             "snakes_states_per_s": round(n / snakes_s, 1),
             "snakes_seconds_samples": [round(x, 4) for x in wall],
+            "snakes_cpu_seconds_samples": [round(x, 4) for x in cpu],
+            "snakes_number": timed.number,
+            "smartloc_number": mine["number"],
             "smartloc_seconds": round(ours[model], 6),
             "smartloc_seconds_min": mine["seconds_min"],
             "smartloc_cpu_seconds": mine["cpu_seconds_median"],
@@ -285,16 +336,19 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
         "models": list(options.models),
         "snakes_models": list(options.snakes_models),
         "repeat": options.repeat,
+        "min_sample_seconds": options.min_sample_seconds,
         "threads": 1,
     }
     notes = [
         "seconds: whole explore() call on a compiled net (P-invariant bounds, firing tables,"
-        " BFS, trimming; nothing cached between calls), median of repeat (min and every"
-        " sample beside); cpu_seconds: the process's CPU time over the same call"
-        " (single-threaded)",
-        "both sides timed alike: one untimed warm-up each (smartloc loads its compiled"
-        " kernels, SNAKES builds a first graph), then repeat timed runs per model; neither"
-        " net conversion (compile_net, to_snakes) is timed",
+        " BFS, trimming; nothing cached between calls, every run builds its graph from"
+        " scratch); cpu_seconds: the process's CPU time over the same call (single-threaded)",
+        "both sides timed alike: one untimed warm-up in the process (smartloc loads its"
+        " compiled kernels, SNAKES builds a first graph); per model one untimed run that sets"
+        " number, the runs per sample, so a sample lasts at least min_sample_seconds"
+        " (timeit's rule); then repeat samples, each the mean of number back-to-back runs;"
+        " median and min of the samples, every sample listed; neither net conversion"
+        " (compile_net, to_snakes) is timed",
         "the speed bars are judged on CPU time, which a shared, loaded machine does not"
         " inflate; wall-clock figures are reported beside them",
         "ratio: median SNAKES StateGraph build time / median smartloc explore() time on the"
@@ -367,7 +421,16 @@ def _print_table(result: dict[str, Any]) -> None:
     " SharedMemory-PT-000005].",
 )
 @click.option("--no-snakes", is_flag=True, help="Skip the SNAKES comparison.")
-@click.option("--repeat", type=int, default=3, show_default=True, help="Timed runs per model.")
+@click.option(
+    "--repeat", type=int, default=3, show_default=True, help="Timed samples per model and side."
+)
+@click.option(
+    "--min-sample-seconds",
+    type=float,
+    default=0.05,
+    show_default=True,
+    help="Shortest sample (s); short runs are averaged over as many as fit [0: one run].",
+)
 @format_option
 def command(
     pnml_dir: Path | None,
@@ -375,6 +438,7 @@ def command(
     snakes_models: Sequence[str],
     no_snakes: bool,
     repeat: int,
+    min_sample_seconds: float,
     fmt: str,
 ) -> None:
     """States per second of the reachability graph on MCC models, and the ratio to SNAKES.
@@ -387,7 +451,7 @@ def command(
       smartloc bench reach --format json > reach.json
       smartloc bench reach --model ERK-PT-000010 --snakes-model ERK-PT-000001 --repeat 5
     """
-    kwargs: dict[str, Any] = {"repeat": repeat}
+    kwargs: dict[str, Any] = {"repeat": repeat, "min_sample_seconds": min_sample_seconds}
     if pnml_dir is not None:
         kwargs["pnml_dir"] = pnml_dir
     if models:

@@ -41,6 +41,11 @@ def test_small_run_checks_counts_against_the_oracle_and_snakes() -> None:
     assert snakes["repeat"] == erk["repeat"] == 1
     assert len(snakes["snakes_seconds_samples"]) == len(erk["seconds_samples"]) == 1
     assert snakes["snakes_seconds_min"] <= snakes["snakes_seconds"]
+    # A sample lasts at least min_sample_seconds (0.05 s): a 13-state graph takes far less,
+    # so each sample averages many runs, on both sides by the same rule.
+    assert erk["number"] > 1 and snakes["smartloc_number"] == erk["number"]
+    assert snakes["snakes_number"] >= 1
+    assert len(snakes["snakes_cpu_seconds_samples"]) == len(erk["cpu_seconds_samples"]) == 1
     assert snakes["ratio_cpu"] > 0 and snakes["ratio_min"] > 0
     # The conversions are timed apart and reported, so an inclusive ratio can be read too.
     assert erk["compile_seconds_median"] > 0 and snakes["to_snakes_seconds"] > 0
@@ -72,6 +77,8 @@ def test_command_json_is_pure_and_exit_status_follows_the_bars() -> None:
             "--no-snakes",
             "--repeat",
             "1",
+            "--min-sample-seconds",
+            "0",
             "--format",
             "json",
         ],
@@ -79,7 +86,9 @@ def test_command_json_is_pure_and_exit_status_follows_the_bars() -> None:
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     assert data["params"]["snakes_models"] == []
+    assert data["params"]["min_sample_seconds"] == 0.0
     assert data["results"]["snakes"] == {}
+    assert data["results"]["models"]["ERK-PT-000001"]["number"] == 1
 
 
 def test_missing_model_is_a_user_error(tmp_path: Path) -> None:
