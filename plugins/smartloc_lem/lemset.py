@@ -17,6 +17,10 @@ For every subdivision ``E_j`` of a polygonal map:
    orientation matching, all precomputed so that an online step is only correlations.
 5. **Reference scan** (for the ICP baseline): a noise-free 360° range scan from the
    subdivision's centroid, cut at the sensor range.
+6. **Matched templates** (:mod:`smartloc_lem.views`): with ``tlem_source="viewpoints"`` (the
+   default) every subdivision gets one template per viewpoint (what the sonar sees from a grid
+   of poses inside it, drawn like a CLEM) [G]; with ``walls`` (the paper's TLEM) or
+   ``visible`` its single TLEM is the one template.
 
 The set is stored as a compressed ``.npz`` of plain arrays (read back with ``allow_pickle=False``).
 """
@@ -38,6 +42,7 @@ from smartloc_lem.orientation import OrientationOptions, evr_vectors
 from smartloc_lem.rpt import ring_profile
 from smartloc_lem.template import Features, TemplateOptions, centred_raster, rasterize
 from smartloc_lem.twodsm import profiles
+from smartloc_lem.views import ViewTemplates, grid_viewpoints, view_templates
 
 __all__ = [
     "FORMAT_VERSION",
@@ -55,7 +60,7 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 
 #: Version of the ``.npz`` layout; bump it when the arrays change.
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 
 class LemOptions(BaseModel):
@@ -80,12 +85,32 @@ class LemOptions(BaseModel):
         1e-3, gt=0, description="An edge within this of a wall is a wall, metres [G]."
     )
     reference_rays: int = Field(360, ge=8, description="Rays of the ICP reference scan [G].")
-    tlem_source: Literal["walls", "visible"] = Field(
-        "walls",
+    tlem_source: Literal["viewpoints", "walls", "visible"] = Field(
+        "viewpoints",
         description=(
-            "TLEM from the subdivision's own walls and obstacles, or from what a range sensor "
-            "sees from poses inside it (walls beyond doors too) [G]."
+            "The matched templates: one per viewpoint of a grid in the subdivision (what the "
+            "sonar sees from there, drawn like a CLEM) [G]; or the paper's one TLEM per "
+            "subdivision from its own walls and obstacles ('walls' [S]); or one TLEM from the "
+            "union of sensor views inside it ('visible' [G])."
         ),
+    )
+    viewpoint_spacing_m: float = Field(
+        0.3, gt=0, description="Grid pitch of the viewpoints, metres [G]."
+    )
+    viewpoint_clearance_m: float = Field(
+        0.3, ge=0, description="A viewpoint is at least this far from any wall, metres [G]."
+    )
+    view_beams: int = Field(360, ge=8, description="Beam directions of a view's sweep [G].")
+    view_cone_deg: float = Field(
+        15.0, ge=0, description="Sonar cone of a view's beams, degrees [G, simulator's]."
+    )
+    view_rays_per_cone: int = Field(5, ge=1, description="Rays sampling each cone [G].")
+    view_specular_deg: float = Field(
+        60.0, gt=0, le=90, description="Returns beyond this incidence are lost, degrees [G]."
+    )
+    view_pooling: Literal["max", "mean"] = Field(
+        "max",
+        description="A subdivision's matching rate: best view, or mean over its views [G].",
     )
     visible_poses: int = Field(40, ge=1, description="Sample poses for 'visible' [G].")
     visible_rays: int = Field(180, ge=8, description="Rays per sample pose for 'visible' [G].")
@@ -133,6 +158,7 @@ class LemSet:
         evr: Per subdivision, its four EVR vectors.
         reference_scans: Per subdivision, ``(R, 2)`` reference-scan points (world frame).
         distances: ``(m, m)`` centroid distances, metres.
+        views: The templates the online step matches (per viewpoint, or the TLEMs).
     """
 
     name: str
@@ -149,6 +175,7 @@ class LemSet:
     evr: tuple[tuple[FloatArray, ...], ...]
     reference_scans: tuple[FloatArray, ...]
     distances: FloatArray
+    views: ViewTemplates
 
     def __len__(self) -> int:
         return len(self.ids)
@@ -375,6 +402,7 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
     all_segments = np.vstack([geometry.segments, _disc_segments(geometry.discs)])
     ids, polys, feats, rasters, rings, rows, cols, evrs, scans = ([] for _ in range(9))
     centroids, centres = [], []
+    v_owner, v_points, v_ring, v_rows, v_cols = ([] for _ in range(5))
     for cid, poly_in in geometry.cells:
         poly = np.asarray(poly_in, dtype=np.float64)
         if options.tlem_source == "visible":
@@ -406,6 +434,22 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
         centroids.append(area_c)
         centres.append(centre)
         del centroid
+        j = len(ids) - 1
+        if options.tlem_source == "viewpoints":
+            vps = grid_viewpoints(
+                poly, all_segments, options.viewpoint_spacing_m, options.viewpoint_clearance_m
+            )
+            vr, vrows, vcols = view_templates(vps, all_segments, options)
+        else:  # the subdivision's TLEM is its one template
+            vps = np.asarray(centre, dtype=np.float64)[None, :]
+            vr = np.rint(rings[-1] * _ring_cells(t.size))[None].astype(np.uint16)
+            vrows = np.count_nonzero(rot, axis=2).astype(np.uint16)[None]
+            vcols = np.count_nonzero(rot, axis=1).astype(np.uint16)[None]
+        v_owner.append(np.full(len(vps), j, dtype=np.intp))
+        v_points.append(vps)
+        v_ring.append(vr)
+        v_rows.append(vrows)
+        v_cols.append(vcols)
     cen = np.asarray(centroids, dtype=np.float64)
     dist = np.hypot(*(cen[:, None, :] - cen[None, :, :]).transpose(2, 0, 1))
     return LemSet(
@@ -423,7 +467,20 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
         evr=tuple(evrs),
         reference_scans=tuple(scans),
         distances=np.asarray(dist, dtype=np.float64),
+        views=ViewTemplates.from_counts(
+            np.concatenate(v_owner),
+            np.vstack(v_points),
+            np.vstack(v_ring),
+            np.concatenate(v_rows),
+            np.concatenate(v_cols),
+        ),
     )
+
+
+def _ring_cells(size: int) -> FloatArray:
+    from smartloc_lem.rpt import ring_index
+
+    return ring_index(size)[1]
 
 
 def _area_centroid(poly: FloatArray) -> FloatArray:
@@ -491,6 +548,11 @@ def save_lemset(lemset: LemSet, path: str | Path) -> None:
         rows=lemset.rows.astype(np.float32),
         cols=lemset.cols.astype(np.float32),
         distances=lemset.distances,
+        view_owner=lemset.views.owner.astype(np.int32),
+        view_points=lemset.views.points,
+        view_ring=lemset.views.ring_counts,
+        view_rows=lemset.views.row_counts,
+        view_cols=lemset.views.col_counts,
     )
 
 
@@ -498,6 +560,7 @@ _KEYS = (
     *("meta", "polygons", "polygons_offsets", "discs", "discs_offsets", "capsules"),
     *("capsules_offsets", "evr", "evr_offsets", "scans", "scans_offsets", "centroids"),
     *("centres", "rasters", "ring", "rows", "cols", "distances"),
+    *("view_owner", "view_points", "view_ring", "view_rows", "view_cols"),
 )
 
 
@@ -548,6 +611,7 @@ def load_lemset(path: str | Path) -> LemSet:
             and len(caps) == m
             and len(evr_all) == 4 * m
             and data["distances"].shape == (m, m)
+            and _views_ok(data, m, options)
         )
         if not shapes_ok:
             raise _fail(p, "array shapes disagree with its header")
@@ -568,4 +632,31 @@ def load_lemset(path: str | Path) -> LemSet:
         evr=tuple(tuple(evr_all[4 * j : 4 * j + 4]) for j in range(m)),
         reference_scans=tuple(_unpack(data["scans"], data["scans_offsets"])),
         distances=np.asarray(data["distances"], dtype=np.float64),
+        views=ViewTemplates.from_counts(
+            data["view_owner"],
+            data["view_points"],
+            data["view_ring"],
+            data["view_rows"],
+            data["view_cols"],
+        ),
+    )
+
+
+def _views_ok(data: dict[str, npt.NDArray[np.generic]], m: int, options: LemOptions) -> bool:
+    owner = data["view_owner"]
+    v = len(owner)
+    size = options.template.size
+    return bool(
+        owner.ndim == 1
+        and v >= m
+        and np.issubdtype(owner.dtype, np.integer)
+        and np.array_equal(np.unique(owner), np.arange(m))
+        and bool(np.all(np.diff(owner) >= 0))
+        and data["view_points"].shape == (v, 2)
+        and data["view_ring"].shape == (v, size // 2 + 1)
+        and data["view_rows"].shape == (v, options.rotations, size)
+        and data["view_cols"].shape == (v, options.rotations, size)
+        and data["view_rows"].dtype == np.uint16
+        and data["view_cols"].dtype == np.uint16
+        and data["view_ring"].dtype == np.uint16
     )

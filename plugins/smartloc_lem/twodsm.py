@@ -21,7 +21,14 @@ import numpy.typing as npt
 
 from smartloc_lem.rpt import ncc
 
-__all__ = ["DisagreementRule", "TwoDsmResult", "profiles", "two_dsm"]
+__all__ = [
+    "DisagreementRule",
+    "TwoDsmResult",
+    "combine",
+    "profiles",
+    "two_dsm",
+    "two_dsm_normalised",
+]
 
 FloatArray = npt.NDArray[np.float64]
 DisagreementRule = Literal["both_angles", "circular_mean"]
@@ -76,6 +83,43 @@ def two_dsm(
     tc = np.asarray(target_cols, dtype=np.float64)
     rho_r = ncc(np.asarray(current_rows, dtype=np.float64)[None, None, :], tr)
     rho_c = ncc(np.asarray(current_cols, dtype=np.float64)[None, None, :], tc)
+    return combine(rho_r, rho_c, rule)
+
+
+def two_dsm_normalised(
+    current_rows: npt.ArrayLike,
+    current_cols: npt.ArrayLike,
+    target_rows: npt.NDArray[np.float32],
+    target_cols: npt.NDArray[np.float32],
+    rule: DisagreementRule = "both_angles",
+) -> TwoDsmResult:
+    """:func:`two_dsm` against targets already normalised (:func:`smartloc_lem.views.normalise`).
+
+    The correlations of all ``V·K`` rotated targets are one matrix-vector product each for
+    rows and columns (float32).
+
+    Args:
+        current_rows: ``(D,)`` current ``w_r``.
+        current_cols: ``(D,)`` current ``w_c``.
+        target_rows: ``(V, K, D)`` zero-mean unit-norm target row profiles at ``θ_i``.
+        target_cols: ``(V, K, D)`` the same for columns.
+        rule: How disagreeing row and column angles are combined.
+
+    Returns:
+        The matching rates, angles and correlation curves of the ``V`` targets.
+    """
+    from smartloc_lem.views import normalise
+
+    v, k, d = target_rows.shape
+    rho_r = target_rows.reshape(v * k, d) @ normalise(current_rows)
+    rho_c = target_cols.reshape(v * k, d) @ normalise(current_cols)
+    return combine(
+        rho_r.reshape(v, k).astype(np.float64), rho_c.reshape(v, k).astype(np.float64), rule
+    )
+
+
+def combine(rho_r: FloatArray, rho_c: FloatArray, rule: DisagreementRule) -> TwoDsmResult:
+    """The matching rate and angle from the row and column correlation curves ``(m, K)``."""
     m, k = rho_r.shape
     steps = 2.0 * np.pi * (np.arange(k) + 1) / k
     ir = np.argmax(rho_r, axis=1)

@@ -149,7 +149,9 @@ BAR_STEP_MS = 50.0
 DEFAULT_READINGS = (1, 2, 4, 8, 16, 48)
 
 
-def _sweep(world_name: str, trials: int, readings: tuple[int, ...], seed: int) -> dict[str, Any]:
+def _sweep(
+    world_name: str, trials: int, readings: tuple[int, ...], seed: int, options: Any = None
+) -> dict[str, Any]:
     from scipy.spatial import cKDTree
 
     from smartloc.sim.world import load_world
@@ -157,7 +159,7 @@ def _sweep(world_name: str, trials: int, readings: tuple[int, ...], seed: int) -
     from smartloc_lem.match import match
 
     world = load_world(world_name)
-    lemset = lemset_for_world(world, seed)
+    lemset = lemset_for_world(world, seed, options)
     trees = [cKDTree(s if len(s) else np.zeros((1, 2))) for s in lemset.reference_scans]
     rng = np.random.default_rng(seed)
     drawn = make_trials(world, trials, rng, TrialOptions())
@@ -197,14 +199,17 @@ def _sweep(world_name: str, trials: int, readings: tuple[int, ...], seed: int) -
     }
 
 
-def _bar_run(trials: int, seed: int) -> dict[str, Any]:
+def _bar_run(trials: int, seed: int, options: Any = None) -> dict[str, Any]:
     from smartloc.sim.world import load_world
     from smartloc_lem.match import match
 
     world = load_world("office_floor")
-    lemset = lemset_for_world(world, seed)
+    b0 = time.thread_time()
+    lemset = lemset_for_world(world, seed, options)
+    build_s = time.thread_time() - b0
     drawn = make_trials(world, trials, np.random.default_rng(seed + 1), TrialOptions())
-    top1 = top3 = 0
+    top1 = top3 = largest = 0
+    biggest = int(np.argmax([c.area for c in world.cells]))
     cpu: list[float] = []
     last = None
     for tr in drawn:
@@ -214,6 +219,7 @@ def _bar_run(trials: int, seed: int) -> dict[str, Any]:
         cpu.append(time.thread_time() - t0)
         top1 += int(m.best == tr.truth)
         top3 += int(tr.truth in np.argsort(-m.single)[:3])
+        largest += int(tr.truth == biggest)
         last = (pts, rr)
     assert last is not None
     rate = top1 / len(drawn)
@@ -221,10 +227,19 @@ def _bar_run(trials: int, seed: int) -> dict[str, Any]:
     return {
         "world": world.name,
         "subdivisions": len(lemset),
+        "tlem_source": lemset.options.tlem_source,
+        "templates": len(lemset.views),
+        "template_mib": round(
+            (lemset.views.rows.nbytes + lemset.views.cols.nbytes + lemset.views.ring.nbytes)
+            / 2**20,
+            1,
+        ),
+        "build_cpu_s": round(build_s, 2),
         "trials": len(drawn),
         "window_s": TrialOptions().window_s,
         "top1": round(rate, 4),
         "top3": round(top3 / len(drawn), 4),
+        "largest_subdivision_top1": round(largest / len(drawn), 4),
         "step_cpu_ms_median": round(step_ms, 2),
         "step_cpu_ms_p95": round(float(np.percentile(cpu, 95) * 1e3), 2),
         "bar_top1": {"measured": round(rate, 4), "bar": BAR_TOP1, "ok": rate >= BAR_TOP1},
@@ -236,7 +251,7 @@ def _bar_run(trials: int, seed: int) -> dict[str, Any]:
     }
 
 
-def _filter_run(trials: int, updates: int, seed: int) -> dict[str, Any]:
+def _filter_run(trials: int, updates: int, seed: int, options: Any = None) -> dict[str, Any]:
     """The ``lem`` localizer over ``updates`` consecutive 2 s windows (Bayes filter, Eq. 5–8).
 
     Success after update ``u``: the localizer's most probable subdivision is the one holding
@@ -250,7 +265,7 @@ def _filter_run(trials: int, updates: int, seed: int) -> dict[str, Any]:
     from smartloc_lem.localizer import LemLocalizer, LemLocalizerOptions
 
     world = load_world("office_floor")
-    lemset = lemset_for_world(world, seed)
+    lemset = lemset_for_world(world, seed, options)
     base = TrialOptions()
     opts = TrialOptions(window_s=base.window_s * updates)
     drawn = make_trials(world, trials, np.random.default_rng(seed + 2), opts)
@@ -312,6 +327,7 @@ def run_lem_bench(
     seed: int,
     filter_trials: int = 0,
     filter_updates: int = 5,
+    options: Any = None,
 ) -> dict[str, Any]:
     """The bar run (office_floor, full ring over the window) and the LEM/ICP sweeps.
 
@@ -323,15 +339,18 @@ def run_lem_bench(
         seed: Seeds the LEM sets and the trials.
         filter_trials: Trials of the multi-window filter run (0: skip it).
         filter_updates: Consecutive 2 s windows per filter trial.
+        options: ``LemOptions`` of the LEM sets (default: ``LemOptions()``).
 
     Returns:
         The JSON-ready result.
     """
     from smartloc.bench._timing import result_envelope
+    from smartloc_lem.lemset import LemOptions
 
-    bar = _bar_run(bar_trials, seed)
-    sweeps = [_sweep(w, trials, readings, seed) for w in worlds]
-    filt = _filter_run(filter_trials, filter_updates, seed) if filter_trials > 0 else None
+    opts = options or LemOptions()
+    bar = _bar_run(bar_trials, seed, opts)
+    sweeps = [_sweep(w, trials, readings, seed, opts) for w in worlds]
+    filt = _filter_run(filter_trials, filter_updates, seed, opts) if filter_trials > 0 else None
     return result_envelope(
         "lem",
         {"bar": bar, "sweeps": sweeps, "filter": filt},
@@ -343,6 +362,8 @@ def run_lem_bench(
             "seed": seed,
             "filter_trials": filter_trials,
             "filter_updates": filter_updates,
+            "tlem_source": opts.tlem_source,
+            "viewpoint_spacing_m": opts.viewpoint_spacing_m,
         },
         notes=[
             "success = the true subdivision is the most probable one of a single LEM step "
@@ -368,6 +389,12 @@ def run_lem_bench(
               help="Consecutive 2 s windows (Bayes updates) per filter trial.")  # fmt: skip
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False), default=None,
               help="Write the success-rate plot (PNG) here.")  # fmt: skip
+@click.option("--source", type=click.Choice(["viewpoints", "walls", "visible"]),
+              default="viewpoints", show_default=True,
+              help="Matched templates; walls: the paper's one TLEM each.")  # fmt: skip
+@click.option("--spacing", "spacing_m", type=click.FloatRange(min=0, min_open=True),
+              default=0.3, show_default=True,
+              help="Viewpoint grid pitch for --source viewpoints, metres.")  # fmt: skip
 @click.option("--seed", type=int, default=0, show_default=True)
 @format_option
 @click.pass_context
@@ -380,6 +407,8 @@ def command(
     filter_trials: int,
     filter_updates: int,
     plot_path: str | None,
+    source: str,
+    spacing_m: float,
     seed: int,
     fmt: str,
 ) -> None:
@@ -389,14 +418,20 @@ def command(
     Examples:
       smartloc bench lem --plot lem_vs_icp.png
       smartloc bench lem --trials 20 --bar-trials 50 --format json > lem.json
+      smartloc bench lem --source walls --filter-trials 0   # the paper's one TLEM each
     """
+    from smartloc_lem.lemset import LemOptions
+
     try:
         counts = tuple(int(x) for x in readings.split(",") if x.strip())
     except ValueError as exc:
         raise click.BadParameter(f"--readings must be integers, got {readings!r}") from exc
     if not counts or min(counts) < 1:
         raise click.BadParameter("--readings needs positive integers, e.g. 1,4,16,48")
-    result = run_lem_bench(worlds, trials, bar_trials, counts, seed, filter_trials, filter_updates)
+    options = LemOptions(tlem_source=source, viewpoint_spacing_m=spacing_m)
+    result = run_lem_bench(
+        worlds, trials, bar_trials, counts, seed, filter_trials, filter_updates, options
+    )
     r = result["results"]
     if plot_path:
         plot_sweeps(r["sweeps"], plot_path)
@@ -407,8 +442,10 @@ def command(
         b = r["bar"]
         console.print(
             f"office_floor, {b['trials']} trials, full ring over {b['window_s']} s: "
-            f"top-1 {b['top1']:.1%} (top-3 {b['top3']:.1%}), one step "
-            f"{b['step_cpu_ms_median']:.1f} ms CPU (p95 {b['step_cpu_ms_p95']:.1f})"
+            f"top-1 {b['top1']:.1%} (top-3 {b['top3']:.1%}; largest subdivision "
+            f"{b['largest_subdivision_top1']:.1%}), one step "
+            f"{b['step_cpu_ms_median']:.1f} ms CPU (p95 {b['step_cpu_ms_p95']:.1f}); "
+            f"{b['templates']} templates ({b['tlem_source']}, {b['template_mib']} MiB)"
         )
         for name in ("bar_top1", "bar_step_ms"):
             bar = b[name]

@@ -37,9 +37,13 @@ def lem() -> None:
               help="Template side D in cells (even) [G].")  # fmt: skip
 @click.option("--circle-scale", type=click.FloatRange(min=0, min_open=True), default=1.0,
               show_default=True, help="c in r = c·√a [G].")  # fmt: skip
-@click.option("--source", type=click.Choice(["walls", "visible"]), default="walls",
-              show_default=True,
-              help="TLEM from the subdivision's walls or from simulated views [G].")  # fmt: skip
+@click.option("--source", type=click.Choice(["viewpoints", "walls", "visible"]),
+              default="viewpoints", show_default=True,
+              help="Templates per viewpoint [G], the paper's TLEM from the walls, or one TLEM "
+                   "from the union of views [G].")  # fmt: skip
+@click.option("--spacing", "spacing_m", type=click.FloatRange(min=0, min_open=True),
+              default=0.3, show_default=True,
+              help="Viewpoint grid pitch for --source viewpoints, metres [G].")  # fmt: skip
 @click.option("--overwrite", is_flag=True, help="Replace an existing file.")
 @format_option
 def build(
@@ -50,6 +54,7 @@ def build(
     size: int,
     circle_scale: float,
     source: str,
+    spacing_m: float,
     overwrite: bool,
     fmt: str,
 ) -> None:
@@ -91,6 +96,7 @@ def build(
         template=TemplateOptions(size=size, cell_m=cell_m),
         circle_scale=circle_scale,
         tlem_source=source,
+        viewpoint_spacing_m=spacing_m,
     )
     lemset = lemset_for_world(world, seed, options)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -111,6 +117,8 @@ def build(
         "subdivisions": len(lemset),
         "template": {"size": size, "cell_m": cell_m},
         "rotations": options.rotations,
+        "source": source,
+        "templates": len(lemset.views),
         "occupied_cells": [int(n) for n in np.count_nonzero(lemset.rasters, axis=(1, 2))],
     }
     if fmt == "json":
@@ -118,7 +126,8 @@ def build(
     else:
         out_console().print(
             f"wrote {out}: {len(lemset)} target LEMs of {world.name} "
-            f"({size}×{size} template, {cell_m:g} m cells, {options.rotations} rotations)"
+            f"({size}×{size} template, {cell_m:g} m cells, {options.rotations} rotations; "
+            f"{len(lemset.views)} matched templates, source {source})"
         )
 
 
@@ -153,6 +162,10 @@ def _draw(lemset: Any, output: Path, template: str | None) -> None:
             ]
             ax.add_patch(Polygon(quad, closed=True, fc="tab:blue", ec="none", alpha=0.35))
         ax.text(*centre, cid, ha="center", va="center", fontsize=7)
+    if len(lemset.views) > len(lemset):
+        vp = lemset.views.points
+        ax.plot(vp[:, 0], vp[:, 1], ".", color="tab:green", ms=2, label="viewpoints")
+        ax.legend(loc="upper right", fontsize=7)
     allp = np.vstack(lemset.polygons)
     pad = 1.0
     ax.set_xlim(allp[:, 0].min() - pad, allp[:, 0].max() + pad)

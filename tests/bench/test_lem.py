@@ -14,13 +14,16 @@ def test_bench_lem_json_is_complete_and_reports_the_bars(tmp_path: Path) -> None
         main,
         ["bench", "lem", "--world", "corridor", "--trials", "2", "--bar-trials", "3",
          "--readings", "1,4", "--filter-trials", "2", "--filter-updates", "2",
-         "--plot", str(plot), "--format", "json"],
+         "--spacing", "2", "--plot", str(plot), "--format", "json"],
     )  # fmt: skip
     assert res.exit_code in (0, 1), res.output
     data = json.loads(res.stdout)
     r = data["results"]
     bar = r["bar"]
     assert bar["trials"] == 3 and bar["world"] == "office_floor"
+    assert bar["tlem_source"] == "viewpoints" and bar["templates"] >= bar["subdivisions"]
+    assert data["params"]["viewpoint_spacing_m"] == 2.0
+    assert 0.0 <= bar["largest_subdivision_top1"] <= 1.0
     assert res.exit_code == (0 if bar["bar_top1"]["ok"] and bar["bar_step_ms"]["ok"] else 1)
     (sweep,) = r["sweeps"]
     assert sweep["world"] == "corridor" and sweep["trials"] == 2

@@ -16,12 +16,16 @@ def _run(*args: str) -> Result:
 
 def test_build_then_render(tmp_path: Path) -> None:
     out = tmp_path / "office.npz"
-    res = _run("lem", "build", "office_floor", "--out", str(out), "--format", "json")
+    # a coarse viewpoint grid keeps the test fast; the default is 0.3 m
+    res = _run("lem", "build", "office_floor", "--out", str(out), "--spacing", "2",
+               "--format", "json")  # fmt: skip
     assert res.exit_code == 0, res.output
     info = json.loads(res.stdout)
     assert info["subdivisions"] == 26 and info["world"] == "office_floor"
+    assert info["source"] == "viewpoints" and info["templates"] >= 26
     ls = load_lemset(out)
-    assert len(ls) == 26
+    assert len(ls) == 26 and len(ls.views) == info["templates"]
+    assert ls.options.viewpoint_spacing_m == 2.0
     assert info["occupied_cells"] == [int(n) for n in np.count_nonzero(ls.rasters, axis=(1, 2))]
     png = tmp_path / "office.png"
     res = _run("lem", "render", str(out), "--out", str(png), "--template", "E19")
@@ -37,7 +41,7 @@ def test_build_never_overwrites_silently(tmp_path: Path) -> None:
     assert "--overwrite" in res.output
     assert out.read_bytes() == b"precious"
     res = _run("lem", "build", "corridor", "--out", str(out), "--overwrite", "--cell", "0.2",
-               "--size", "64")  # fmt: skip
+               "--size", "64", "--spacing", "1")  # fmt: skip
     assert res.exit_code == 0, res.output
     assert load_lemset(out).options.template.size == 64
 
@@ -60,7 +64,7 @@ def test_bad_inputs_exit_2_without_traceback(tmp_path: Path) -> None:
 
 def test_render_unknown_subdivision(tmp_path: Path) -> None:
     out = tmp_path / "c.npz"
-    assert _run("lem", "build", "corridor", "--out", str(out)).exit_code == 0
+    assert _run("lem", "build", "corridor", "--out", str(out), "--source", "walls").exit_code == 0
     res = _run("lem", "render", str(out), "--out", str(tmp_path / "c.png"), "--template", "E99")
     assert res.exit_code == 2 and "E99" in res.output
 

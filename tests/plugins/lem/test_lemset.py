@@ -17,6 +17,7 @@ from smartloc_lem.lemset import (
     save_lemset,
 )
 from smartloc_lem.rpt import ring_profile
+from smartloc_lem.views import normalise
 
 ROOM = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]])
 
@@ -30,7 +31,7 @@ def _room_geometry() -> MapGeometry:
 
 
 def test_one_room_lem_has_walls_but_not_the_door() -> None:
-    ls = build_lemset(_room_geometry(), LemOptions(), np.random.default_rng(0))
+    ls = build_lemset(_room_geometry(), LemOptions(tlem_source="walls"), np.random.default_rng(0))
     assert ls.ids == ("E1",)
     caps = ls.features[0].capsules
     assert len(caps) == 5  # the bottom wall is two pieces, the door is left out
@@ -42,6 +43,27 @@ def test_one_room_lem_has_walls_but_not_the_door() -> None:
     assert ls.rasters[0].any()
     # the ring profile stored equals the one of the stored raster
     assert ls.ring[0] == pytest.approx(ring_profile(ls.rasters[0]))
+    # the paper's variant matches its one TLEM: the view arrays are the TLEM's profiles
+    assert len(ls.views) == 1 and ls.views.owner.tolist() == [0]
+    assert ls.views.ring[0] == pytest.approx(normalise(ls.ring[0]), abs=1e-5)
+    assert ls.views.rows[0] == pytest.approx(normalise(ls.rows[0]), abs=1e-5)
+
+
+def test_viewpoint_templates_of_one_room() -> None:
+    opts = LemOptions(viewpoint_spacing_m=0.5)
+    ls = build_lemset(_room_geometry(), opts, np.random.default_rng(0))
+    views = ls.views
+    # a 0.5 m grid in the 4 m x 3 m room, at least 0.3 m from the walls: 6 x 4 viewpoints,
+    # and two in the doorway (y = 0.25, x = 1.25 and 1.75: 0.35 m from the door posts)
+    assert len(views) == 26 and np.all(views.owner == 0)
+    assert np.all((views.points > 0.2) & (views.points < [3.7, 2.7]))
+    assert np.count_nonzero(views.points[:, 1] < 0.3) == 2
+    assert views.rows.shape == (26, 72, 128) and views.ring.shape == (26, 65)
+    norms = np.linalg.norm(views.rows, axis=-1)
+    assert norms == pytest.approx(np.ones_like(norms), abs=1e-4)
+    assert np.abs(views.rows.mean(axis=-1)).max() < 1e-5
+    # the walls TLEM is still built (render and orientation use it)
+    assert len(ls.features[0].capsules) == 5
 
 
 def test_measurement_radius_model() -> None:
@@ -72,21 +94,27 @@ def test_office_floor_set(office_lemset: Any) -> None:
     assert all(len(s) > 0 for s in ls.reference_scans)
 
 
-def test_save_and_load_round_trip(tmp_path: Path, office_lemset: Any) -> None:
-    path = tmp_path / "office.npz"
-    save_lemset(office_lemset, path)
+def test_save_and_load_round_trip(tmp_path: Path) -> None:
+    room_set = build_lemset(
+        _room_geometry(), LemOptions(viewpoint_spacing_m=0.5), np.random.default_rng(3)
+    )
+    path = tmp_path / "room.npz"
+    save_lemset(room_set, path)
     back = load_lemset(path)
-    assert back.ids == office_lemset.ids
-    assert back.options == office_lemset.options
-    assert np.array_equal(back.rasters, office_lemset.rasters)
-    assert np.allclose(back.rows, office_lemset.rows, atol=1e-6)
+    assert back.ids == room_set.ids
+    assert back.options == room_set.options
+    assert np.array_equal(back.rasters, room_set.rasters)
+    assert np.allclose(back.rows, room_set.rows, atol=1e-6)
+    for name in ("owner", "points", "ring_counts", "row_counts", "col_counts"):
+        assert np.array_equal(getattr(back.views, name), getattr(room_set.views, name))
+    assert np.array_equal(back.views.rows, room_set.views.rows)
     assert all(
         np.array_equal(a.capsules, b.capsules)
-        for a, b in zip(back.features, office_lemset.features, strict=True)
+        for a, b in zip(back.features, room_set.features, strict=True)
     )
     assert all(
         np.array_equal(u, v)
-        for a, b in zip(back.evr, office_lemset.evr, strict=True)
+        for a, b in zip(back.evr, room_set.evr, strict=True)
         for u, v in zip(a, b, strict=True)
     )
 
@@ -102,6 +130,24 @@ def test_bad_files_give_located_errors(tmp_path: Path) -> None:
     np.savez(other, a=np.zeros(3))
     with pytest.raises(LemSetFileError, match="missing arrays"):
         load_lemset(other)
+
+
+def test_damaged_view_arrays_are_refused(tmp_path: Path) -> None:
+    opts = LemOptions(viewpoint_spacing_m=1.0)
+    ls = build_lemset(_room_geometry(), opts, np.random.default_rng(0))
+    good = tmp_path / "room.npz"
+    save_lemset(ls, good)
+    with np.load(good, allow_pickle=False) as z:
+        data = {k: z[k] for k in z.files}
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, **{**data, "view_owner": data["view_owner"] + 1})  # a view of no subdivision
+    with pytest.raises(LemSetFileError, match="shapes disagree"):
+        load_lemset(bad)
+    old = tmp_path / "old.npz"
+    meta = str(data["meta"]).replace('"version": 2', '"version": 1')
+    np.savez(old, **{**data, "meta": np.array(meta)})
+    with pytest.raises(LemSetFileError, match=r"version 1, expected 2.*rebuild"):
+        load_lemset(old)
 
 
 def test_visible_source_builds_too() -> None:

@@ -30,14 +30,29 @@ def test_step_figures_are_probabilities(office_results: list[tuple[int, Any]]) -
         assert m.likelihood.sum() == pytest.approx(1.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue bar (90 % top-1 on office_floor) not met: the benchmark measures 19 % "
-    "(always the largest subdivision: 11 %); see docs/lem.md",
-)
 def test_issue_bar_top1_ninety_percent(office_results: list[tuple[int, Any]]) -> None:
+    """The issue's bar on 30 CI trials (the benchmark runs 200, docs/lem.md)."""
     top1 = np.mean([m.best == t for t, m in office_results])
     assert top1 >= 0.9
+
+
+def test_the_papers_tlems_stay_selectable_and_score_far_lower(
+    office_world: Any, office_results: list[tuple[int, Any]]
+) -> None:
+    """``tlem_source="walls"`` (one TLEM per subdivision) on the same 30 trials."""
+    from smartloc.bench.lem import lemset_for_world
+    from smartloc_lem.lemset import LemOptions
+
+    walls = lemset_for_world(office_world, 0, LemOptions(tlem_source="walls"))
+    assert len(walls.views) == len(walls)
+    trials = make_trials(office_world, 30, np.random.default_rng(11), TrialOptions())
+    literal = []
+    for tr, (truth, _m) in zip(trials, office_results, strict=True):
+        assert tr.truth == truth
+        pts, rr = trial_points(tr, 48)
+        literal.append(match(walls, pts, rr).best == truth)
+    views = np.mean([m.best == t for t, m in office_results])
+    assert np.mean(literal) < 0.5 < views
 
 
 def test_the_tlem_itself_matches_its_subdivision_at_any_heading(
