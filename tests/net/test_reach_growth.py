@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from smartloc.net.compiled import compile_net
-from smartloc.net.invariants import structural_bounds
+from smartloc.net.invariants import p_invariant_matrix, p_invariants, structural_bounds
 from smartloc.net.pnml import load_pnml
 from smartloc.net.reachability import DEFAULT_INITIAL_CAPACITY, explore, place_bounds
 from tests.conftest import shared_file
@@ -44,3 +44,9 @@ def test_growth_from_a_small_first_allocation_keeps_the_oracle_counts(model: str
 def test_place_bounds_equal_structural_bounds_on_mcc_models(model: str) -> None:
     cnet = compile_net(load_pnml(shared_file(f"pnml/{model}/model.pnml")))
     assert place_bounds(cnet).tolist() == structural_bounds(cnet).tolist()
+    # The matrix place_bounds reads holds p_invariants' weights, row for row.
+    weights = p_invariant_matrix(cnet)
+    invariants = p_invariants(cnet)
+    assert weights.shape == (len(invariants), cnet.n_places)
+    for row, inv in zip(weights, invariants, strict=True):
+        assert {cnet.places[i]: int(row[i]) for i in np.flatnonzero(row)} == inv.weights
