@@ -1,8 +1,13 @@
-# Global localization on the CMU Wean Hall log (no ground truth) with the classic wean.dat map.
-# The laser is 25 cm ahead of the robot centre (the CMU reader sets it on every scan).
+# Global localization on the CMU Wean Hall log (no ground truth), on the classic wean.dat map
+# or on a 5 cm map built from the building's other log (the same settings did best on both;
+# docs/mcl.md "The Wean config"). The laser is 25 cm ahead of the robot centre (the CMU reader
+# sets it on every scan).
 #   smartloc replay ../shared/data/laser/cmu-wean/robotdata1.log.gz \
 #       --map ../shared/data/laser/cmu-wean/wean.dat.gz --global \
 #       --config configs/replay_wean.yaml --out runs/wean
+#   smartloc map build ../shared/data/laser/cmu-wean/robotdata2.log.gz --out runs/wean2
+#   smartloc replay ../shared/data/laser/cmu-wean/robotdata1.log.gz \
+#       --map runs/wean2/map.yaml --global --config configs/replay_wean.yaml
 format: 1
 name: replay_wean
 description: MCL (likelihood field) global localization on CMU Wean Hall

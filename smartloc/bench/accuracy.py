@@ -59,6 +59,7 @@ __all__ = [
     "build_wean_map",
     "command",
     "later_scan_figures",
+    "registered_reference",
     "run_accuracy_bench",
     "wean_bar",
 ]
@@ -268,7 +269,9 @@ def _ceiling(grid: Any, log: Path, later: list[dict[str, Any]]) -> dict[str, Any
     }
 
 
-def build_wean_map(log: Path, out: Path, *, resolution: float = 0.05) -> dict[str, Any]:
+def build_wean_map(
+    log: Path, out: Path, *, resolution: float = 0.05, trajectory: Path | None = None
+) -> dict[str, Any]:
     """Build a map from a Wean log and write it as a ROS map, like ``smartloc map build``.
 
     The builder runs with the ``map build`` defaults (scan registration, modified HIMM); no
@@ -280,6 +283,7 @@ def build_wean_map(log: Path, out: Path, *, resolution: float = 0.05) -> dict[st
         log: The log (``robotdata2.log.gz`` for the built-map case).
         out: The ``map.yaml`` to write (its ``map.pgm`` beside it); overwritten.
         resolution: Cell size, metres.
+        trajectory: Also write the registered pose of every scan there (TUM).
 
     Returns:
         ``{"log", "scans", "accepted", "discarded", "resolution_m", "seconds"}``.
@@ -295,6 +299,10 @@ def build_wean_map(log: Path, out: Path, *, resolution: float = 0.05) -> dict[st
     )
     builder.add_all(read_log(_need(log)).scans)
     write_ros_map(builder.grid.to_occupancy_grid(), out, overwrite=True)
+    if trajectory is not None:
+        from smartloc.io.tum import write_tum
+
+        write_tum(trajectory, *builder.trajectory(), comment=f"registered poses of {log.name}")
     summary = builder.summary()
     return {
         "log": log.name,
@@ -304,6 +312,43 @@ def build_wean_map(log: Path, out: Path, *, resolution: float = 0.05) -> dict[st
         "resolution_m": resolution,
         "seconds": round(time.perf_counter() - started, 3),
     }
+
+
+def registered_reference(
+    trajectory: Path, built_map: Path, target_map: Path, out: Path
+) -> dict[str, Any]:
+    """Carry a log's registered trajectory into another map's frame: a reference without truth.
+
+    The map built from the log (:func:`build_wean_map`) is laid onto ``target_map`` by
+    :func:`smartloc.mapping.overlay.overlay_maps`; the same transform carries every registered
+    pose. It is the log's own scan registration, independent of the localizer, so a published
+    pose far from it is a wrong fix (or a registration or overlay error: the overlay's
+    near-wall fraction is returned to judge that).
+
+    Args:
+        trajectory: The registered poses (TUM), in the built map's frame.
+        built_map: The map built from the same log.
+        target_map: The map the log is localized on.
+        out: The TUM file to write, in ``target_map``'s frame.
+
+    Returns:
+        The overlay figures (:meth:`OverlayResult.to_dict`).
+    """
+    from smartloc.io.tum import read_tum, write_tum
+    from smartloc.mapping.overlay import overlay_maps
+    from smartloc.maps.formats import load_map
+
+    fit = overlay_maps(load_map(built_map), load_map(target_map))
+    poses = read_tum(trajectory)
+    carried = compose(np.asarray(fit.transform, dtype=np.float64), poses.poses)
+    carried[:, 2] = wrap_angle(carried[:, 2])
+    write_tum(
+        out,
+        poses.timestamps,
+        carried,
+        comment=f"{trajectory.name} carried into the frame of {target_map.name}",
+    )
+    return fit.to_dict()
 
 
 def later_scan_figures(
@@ -349,6 +394,7 @@ def wean_bar(
     *,
     config: Path | None = None,
     ceiling: bool = True,
+    reference: Path | None = None,
 ) -> dict[str, Any]:
     """The issue's Wean bar for one log on one map: a global replay, then the later scans.
 
@@ -359,12 +405,16 @@ def wean_bar(
         seed: The replay's seed.
         config: Robot config; ``configs/replay_wean.yaml`` when omitted.
         ceiling: Also search the reliability ceiling (:func:`best_reliability_near`).
+        reference: A reference trajectory in the map's frame (:func:`registered_reference`);
+            only compared, never given to the localizer.
 
     Returns:
         The map and log names, the scans, the convergence, :func:`later_scan_figures`, the
-        ``reliability_ceiling`` (``{"scans": 0}`` when not searched), the pose-source shares,
-        the replay's seconds and ``passed`` (at least 80 % on at least 90 % of the later
-        scans and no absolute pose outside free space).
+        ``reliability_ceiling`` (``{"scans": 0}`` when not searched), with a reference the
+        ``position_error_m`` of the absolute poses and the ``wrong_absolute_poses`` (more than
+        0.5 m off), the pose-source shares, the replay's seconds and ``passed`` (the bar as
+        the issue states it: at least 80 % on at least 90 % of the later scans and no
+        absolute pose outside free space).
     """
     from smartloc.maps.formats import load_map
     from smartloc.runs.replay import ReplayOptions, replay
@@ -374,6 +424,7 @@ def wean_bar(
             log=_need(log),
             map=_need(map_path),
             config=config or _ROOT / "configs" / "replay_wean.yaml",
+            reference=reference,
             global_localization=True,
             primary_options=model,
             seed=seed,
@@ -391,6 +442,8 @@ def wean_bar(
         "converged_after_scans": conv,
         **figures,
         "reliability_ceiling": _ceiling(grid, log, later) if ceiling else {"scans": 0},
+        "position_error_m": result.summary["position_error_m"],
+        "wrong_absolute_poses": result.summary["wrong_absolute_poses"],
         "pose_source_share": result.summary["pose_source_share"],
         "replay_seconds": result.summary["seconds"],
         "passed": share is not None
@@ -400,15 +453,26 @@ def wean_bar(
 
 
 def _wean(model: dict[str, Any], seed: int) -> dict[str, Any]:
-    """robotdata1 on the given ``wean.dat`` (the paper-style map)."""
+    """robotdata1 on the given ``wean.dat`` (the paper-style map), with its registered reference."""
     folder = _DATA / "cmu-wean"
-    return wean_bar(folder / "robotdata1.log.gz", folder / "wean.dat.gz", model, seed)
+    log1, given = folder / "robotdata1.log.gz", folder / "wean.dat.gz"
+    with tempfile.TemporaryDirectory(prefix="smartloc-wean-") as tmp:
+        t = Path(tmp)
+        build_wean_map(log1, t / "robotdata1.yaml", trajectory=t / "robotdata1.tum")
+        fit = registered_reference(
+            t / "robotdata1.tum", t / "robotdata1.yaml", given, t / "ref.tum"
+        )
+        out = wean_bar(log1, given, model, seed, reference=t / "ref.tum")
+    out["reference"] = {"from": "robotdata1 registered, laid onto wean.dat", **fit}
+    return out
 
 
 def _wean_built(model: dict[str, Any], seed: int, *, checks: bool) -> dict[str, Any]:
     """robotdata1 on a 5 cm map built from robotdata2 (and, with ``checks``, the others).
 
-    The maps are built into a temporary folder and removed afterwards. ``checks`` adds the
+    The maps are built into a temporary folder and removed afterwards. The reference of every
+    case is the localized log's own registered trajectory carried into the map's frame
+    (:func:`registered_reference`; the identity for the self map). ``checks`` adds the
     cross-check (robotdata2 on a map built from robotdata1) and the self-referential upper
     bound (robotdata1 on its own map), which never judge the bar.
     """
@@ -416,14 +480,27 @@ def _wean_built(model: dict[str, Any], seed: int, *, checks: bool) -> dict[str, 
     log1, log2 = folder / "robotdata1.log.gz", folder / "robotdata2.log.gz"
     config = _ROOT / "configs" / "replay_wean.yaml"
     with tempfile.TemporaryDirectory(prefix="smartloc-wean-") as tmp:
-        map2 = Path(tmp) / "robotdata2.yaml"
-        out: dict[str, Any] = {"map_build": build_wean_map(log2, map2)}
-        out.update(wean_bar(log1, map2, model, seed, config=config))
+        t = Path(tmp)
+        map1, map2 = t / "robotdata1.yaml", t / "robotdata2.yaml"
+        built2 = build_wean_map(log2, map2, trajectory=t / "robotdata2.tum")
+        built1 = build_wean_map(log1, map1, trajectory=t / "robotdata1.tum")
+        fit = registered_reference(t / "robotdata1.tum", map1, map2, t / "ref1_in_2.tum")
+        out: dict[str, Any] = {"map_build": built2}
+        out.update(wean_bar(log1, map2, model, seed, config=config, reference=t / "ref1_in_2.tum"))
+        out["reference"] = {"from": "robotdata1 registered, laid onto the robotdata2 map", **fit}
         if checks:
-            map1 = Path(tmp) / "robotdata1.yaml"
-            built1 = build_wean_map(log1, map1)
-            cross = wean_bar(log2, map1, model, seed, config=config, ceiling=False)
-            self_map = wean_bar(log1, map1, model, seed, config=config)
+            fit2 = registered_reference(t / "robotdata2.tum", map2, map1, t / "ref2_in_1.tum")
+            cross = wean_bar(
+                log2, map1, model, seed, config=config, ceiling=False, reference=t / "ref2_in_1.tum"
+            )
+            cross["reference"] = {
+                "from": "robotdata2 registered, laid onto the robotdata1 map",
+                **fit2,
+            }
+            self_map = wean_bar(
+                log1, map1, model, seed, config=config, reference=t / "robotdata1.tum"
+            )
+            self_map["reference"] = {"from": "robotdata1 registered, its own frame"}
             for case in (cross, self_map):
                 case["map_build"] = built1
                 case["judges_the_bar"] = False
@@ -596,7 +673,8 @@ def _print_wean(console: Any, label: str, r: Mapping[str, Any]) -> None:
     console.print(
         f"{label}: converged after {r['converged_after_scans']}, reliability >= 80 % on "
         f"{'-' if share is None else f'{share:.3f}'} of later scans, "
-        f"{r['absolute_poses_outside_free_space']} absolute poses outside free space"
+        f"{r['absolute_poses_outside_free_space']} absolute poses outside free space, "
+        f"{r['wrong_absolute_poses']} more than 0.5 m from the registered reference"
     )
     ceil = r["reliability_ceiling"]
     if ceil["scans"]:
