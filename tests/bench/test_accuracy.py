@@ -3,16 +3,24 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from smartloc.bench.accuracy import CeilingSearch, best_reliability_near, later_scan_figures
+from smartloc.bench.accuracy import (
+    CeilingSearch,
+    best_reliability_near,
+    later_scan_figures,
+    registered_reference,
+)
 from smartloc.io.records import LaserScan
+from smartloc.io.tum import read_tum, write_tum
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.maps.raycast import ExactRayCaster
+from smartloc.maps.ros_map import write_ros_map
 from smartloc.se2 import Pose2D, compose
 
 
@@ -151,3 +159,26 @@ def test_no_convergence_gives_no_later_scans() -> None:
     assert f["later_scans"] == 0
     assert f["reliability_at_least_80_share"] is None
     assert f["reliability_median"] is None
+
+
+def test_the_registered_trajectory_is_carried_by_the_maps_transform(tmp_path: Path) -> None:
+    """The same room written in two frames: the poses move by the known transform."""
+    occ = np.asarray(_room().occupied)
+    shift = Pose2D(12.3, -4.1, math.radians(35.0))
+    write_ros_map(OccupancyGrid.from_masks(occ, 0.1), tmp_path / "built.yaml")
+    write_ros_map(OccupancyGrid.from_masks(occ, 0.1, shift), tmp_path / "target.yaml")
+    poses = np.array([[1.0, 1.0, 0.0], [3.0, 2.5, 1.0], [6.5, 4.0, -2.0]])
+    write_tum(tmp_path / "registered.tum", [0.0, 0.5, 1.0], poses)
+    fit = registered_reference(
+        tmp_path / "registered.tum",
+        tmp_path / "built.yaml",
+        tmp_path / "target.yaml",
+        tmp_path / "ref.tum",
+    )
+    assert fit["fraction_within"] > 0.95
+    carried = read_tum(tmp_path / "ref.tum")
+    expected = compose(np.asarray(shift), poses)
+    assert np.allclose(carried.timestamps, [0.0, 0.5, 1.0])
+    assert np.abs(carried.poses[:, :2] - expected[:, :2]).max() < 0.05
+    turn = np.angle(np.exp(1j * (carried.poses[:, 2] - expected[:, 2])))
+    assert np.abs(turn).max() < math.radians(0.5)
