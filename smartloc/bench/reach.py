@@ -58,6 +58,8 @@ BAR_PHILOSOPHERS_STATES_PER_S = 500_000.0
 BAR_SHAREDMEMORY_SECONDS = 10.0
 BAR_MEMORY_MB = 4096.0
 BAR_SNAKES_RATIO = 300.0
+#: The SNAKES bar is judged on models with at least this many states (Philosophers-PT-000005).
+BAR_SNAKES_MIN_STATES = 243
 
 
 def default_pnml_dir() -> Path:
@@ -315,9 +317,13 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
     for model, s in snakes.items():
         # Judged on both clocks: a loaded machine stretches SNAKES's long build more often
         # than smartloc's short one, which flatters the wall-clock ratio alone.
+        # The issue's bar is about models of Philosophers-PT-000005's size or larger; a
+        # smaller one is reported, not judged.
         bars[f"snakes_ratio_{model}"] = s["ratio"]
         bars[f"snakes_ratio_cpu_{model}"] = s["ratio_cpu"]
-        bars[f"snakes_ratio_{model}_ok"] = min(s["ratio"], s["ratio_cpu"]) >= BAR_SNAKES_RATIO
+        if s["states"] >= BAR_SNAKES_MIN_STATES:
+            ratio = min(s["ratio"], s["ratio_cpu"])
+            bars[f"snakes_ratio_{model}_ok"] = ratio >= BAR_SNAKES_RATIO
     bars["exact_ok"] = all(m["exact"] is not False for m in models.values()) and all(
         s["same_states"] for s in snakes.values()
     )
@@ -357,39 +363,50 @@ def run_reach_bench(options: ReachBenchOptions) -> dict[str, Any]:
         " side's net conversion (to_snakes, compile_net; medians) to its time",
         f"bars: >= {BAR_PHILOSOPHERS_STATES_PER_S:,.0f} states/s on Philosophers-PT-000010,"
         f" SharedMemory-PT-000010 in < {BAR_SHAREDMEMORY_SECONDS:.0f} s within"
-        f" {BAR_MEMORY_MB:.0f} MB, >= {BAR_SNAKES_RATIO:.0f} x SNAKES",
+        f" {BAR_MEMORY_MB:.0f} MB, >= {BAR_SNAKES_RATIO:.0f} x SNAKES on models of at least"
+        f" {BAR_SNAKES_MIN_STATES} states (Philosophers-PT-000005 or larger)",
         "peak_rss_mb: the whole benchmark process (an upper bound of one exploration)",
     ]
     return result_envelope("reach", results, params=params, notes=notes)
 
 
+def _seconds(value: float) -> str:
+    """Three significant digits, never in exponent notation (0.000311, 0.0433, 7.61)."""
+    if value <= 0:
+        return "0"
+    return f"{value:.{max(0, 2 - math.floor(math.log10(value)))}f}"
+
+
 def _print_table(result: dict[str, Any]) -> None:
     from rich.table import Table
 
-    table = Table(title="reachability graph, one core (whole explore() call)", box=None)
-    for col in ("model", "states", "edges", "exact", "s", "cpu s", "states/s", "B/state", "MB"):
-        table.add_column(
-            col, justify="left" if col == "model" else "right", no_wrap=True, overflow="fold"
-        )
+    table = Table(title="reachability graph, one core (whole explore() call, medians)", box=None)
+    columns = ("model", "states", "edges", "exact", "s", "cpu s", "states/cpu s", "B/state", "MB")
+    for col in columns:
+        table.add_column(col, justify="left" if col == "model" else "right", no_wrap=True)
     for name, m in result["results"]["models"].items():
         table.add_row(
             name,
             f"{m['states']:,}",
             f"{m['edges']:,}",
             {True: "yes", False: "NO", None: "-"}[m["exact"]],
-            f"{m['seconds_median']:.3f}",
-            f"{m['cpu_seconds_median']:.3f}",
-            f"{m['states_per_s']:,.0f}",
+            _seconds(m["seconds_median"]),
+            _seconds(m["cpu_seconds_median"]),
+            f"{m['states_per_cpu_s']:,.0f}",
             f"{m['bytes_per_state']:.1f}",
             f"{m['graph_mb']:.1f}",
         )
     console = out_console()
+    # Never crop a number to fit a narrow (or piped, 80-column) console: print at full width.
+    natural = console.measure(table, options=console.options.update(width=10_000)).maximum
+    console.width = max(console.width, natural)
     console.print(table)
     for name, s in result["results"]["snakes"].items():
         console.print(
-            f"SNAKES {name}: {s['snakes_seconds']:.3f} s ({s['snakes_states_per_s']:,.0f}"
-            f" states/s), smartloc {s['smartloc_seconds']:.5f} s: x{s['ratio']:,.0f}"
-            f" (medians of {s['repeat']}; fastest runs x{s['ratio_min']:,.0f})",
+            f"SNAKES {name}: {_seconds(s['snakes_seconds'])} s"
+            f" ({s['snakes_states_per_s']:,.0f} states/s), smartloc"
+            f" {_seconds(s['smartloc_seconds'])} s: x{s['ratio']:,.0f}"
+            f" (CPU x{s['ratio_cpu']:,.0f}; medians of {s['repeat']} samples)",
             markup=False,
             highlight=False,
         )
@@ -444,7 +461,8 @@ def command(
     """States per second of the reachability graph on MCC models, and the ratio to SNAKES.
 
     Exits 1 when a number differs from the oracle or a bar is missed (500,000 states/s on
-    Philosophers-PT-000010, SharedMemory-PT-000010 within 10 s and 4 GB, 300 x SNAKES).
+    Philosophers-PT-000010, SharedMemory-PT-000010 within 10 s and 4 GB, 300 x SNAKES on
+    models of Philosophers-PT-000005's size or larger, 243 states).
 
     \b
     Example:

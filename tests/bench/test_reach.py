@@ -58,8 +58,10 @@ def test_small_run_checks_counts_against_the_oracle_and_snakes() -> None:
     assert result["results"]["snakes_warmup_seconds"] is not None
     bars = result["results"]["bars"]
     assert bars["exact_ok"] is True
-    ok = min(snakes["ratio"], snakes["ratio_cpu"]) >= 300
-    assert bars["snakes_ratio_ERK-PT-000001_ok"] is ok
+    # ERK-PT-000001 (13 states) is below the SNAKES bar's models (243 states and more): its
+    # ratio is reported, not judged.
+    assert bars["snakes_ratio_ERK-PT-000001"] == snakes["ratio"]
+    assert "snakes_ratio_ERK-PT-000001_ok" not in bars
     # The bars are only judged on the models they are about.
     assert "philosophers10_ok" not in bars and "sharedmemory10_ok" not in bars
 
@@ -97,3 +99,22 @@ def test_missing_model_is_a_user_error(tmp_path: Path) -> None:
     )
     assert result.exit_code == 2
     assert "not found" in result.stderr
+
+
+def test_the_snakes_bar_is_judged_from_philosophers_5_on() -> None:
+    result = run_reach_bench(
+        ReachBenchOptions(
+            pnml_dir=_pnml_dir(),
+            models=("Philosophers-PT-000005",),
+            snakes_models=("Philosophers-PT-000005",),
+            repeat=1,
+            min_sample_seconds=0.0,
+        )
+    )
+    bars = result["results"]["bars"]
+    snakes = result["results"]["snakes"]["Philosophers-PT-000005"]
+    assert snakes["states"] == 243 and snakes["same_states"] is True
+    # Judged on the smaller of the wall-clock and CPU-time ratios (no speed is asserted here).
+    ok = min(snakes["ratio"], snakes["ratio_cpu"]) >= 300
+    assert bars["snakes_ratio_Philosophers-PT-000005_ok"] is ok
+    assert snakes["snakes_number"] == snakes["smartloc_number"] == 1
