@@ -34,8 +34,8 @@ localizers:
       world: office_floor            # the LEM set is built at start-up (26 subdivisions)
       sensor: sonar                  # the 16-sonar ring of the last window_s seconds [S]
       window_s: 2.0                  # the CLEM's accumulation window [G]
-      update_every_s: 1.0            # one matching + Bayes step a second, not every scan [G]
-      stable_cycles: 2               # located: the same best subdivision two steps running [G]
+      update_every_s: 0.5            # a matching + Bayes step every half window, not every scan [G]
+      stable_cycles: 3               # located: the same best subdivision three steps running [G]
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:
   - plugin: smart_monitors
@@ -55,4 +55,4 @@ behaviours:
     options: {speak: false}
   - plugin: samples
   - plugin: seed
-seed: 1
+seed: 3                              # `smartloc demo --world office_floor` (docs/demo.md)
