@@ -5,7 +5,11 @@ the corruption ratio is known, one of ``Obstacles`` / ``NotObstacles``:
 
 - ``LocSucc ⇔ v(s) < v_threshold_mm2 ∧ reliability ≥ reliability_min`` [S; τ_rel G];
 - ``Obstacles ⇔ corruption > corruption_max ∧ ¬(reliability ≥ reliability_min)`` [S; τ_c and
-  the conjunction G].
+  the conjunction G]; with ``crowd_near_m`` set, Obstacles also needs a share of at least
+  ``crowd_near_share`` of the valid beams to read under ``crowd_near_m`` [G, off by default].
+  That evidence does not depend on any pose: after a kidnapping the corruption ratio at the
+  (now wrong) odometry pose is high too, but nobody stands round the robot, so the update is
+  not skipped and the filter can find the robot again.
 
 The figures come from the localizer when it reports them (``v_s_mm2``, ``reliability``,
 ``corruption``, e.g. the figures-replay localizer or MCL); otherwise the monitor computes them:
@@ -32,6 +36,7 @@ __all__ = [
     "SmartMonitors",
     "beam_agreement",
     "decide",
+    "near_share",
     "sample_spread_mm2",
     "smartloc_monitors",
 ]
@@ -65,6 +70,28 @@ class SmartMonitorOptions(BaseModel):
     raycast_method: Literal["auto", "exact", "edt", "lut"] = Field(
         "auto", description="Ray caster used when the figures must be computed."
     )
+    crowd_near_m: float | None = Field(
+        None,
+        gt=0,
+        description="Obstacles also needs beams closer than this, metres (None: the paper's "
+        "rule alone) [G].",
+    )
+    crowd_near_share: float = Field(
+        0.3,
+        ge=0,
+        le=1,
+        description="With crowd_near_m: the share of valid beams that must read closer, "
+        "fraction [G].",
+    )
+
+
+def near_share(scan: LaserScan, near_m: float) -> float:
+    """Fraction of the scan's valid beams that read closer than ``near_m`` metres (0 if none)."""
+    valid = scan.valid
+    n = int(np.count_nonzero(valid))
+    if n == 0:
+        return 0.0
+    return float(np.count_nonzero(scan.ranges[valid] < near_m)) / n
 
 
 def sample_spread_mm2(samples: FloatArray) -> float:
@@ -115,7 +142,8 @@ def decide(figures: dict[str, float], options: SmartMonitorOptions) -> tuple[str
 
     Args:
         figures: Must hold ``v_s_mm2`` and ``reliability`` for a success; ``corruption`` for a
-            crowd decision (without it neither Obstacles nor NotObstacles is raised).
+            crowd decision (without it neither Obstacles nor NotObstacles is raised);
+            ``near_share`` when ``options.crowd_near_m`` is set (missing: 0, no crowd).
         options: Thresholds.
 
     Returns:
@@ -131,6 +159,8 @@ def decide(figures: dict[str, float], options: SmartMonitorOptions) -> tuple[str
         crowded = corr > options.corruption_max and not (
             options.obstacles_need_failure and reliable
         )
+        if options.crowd_near_m is not None:
+            crowded = crowded and figures.get("near_share", 0.0) >= options.crowd_near_share
         events.append("Obstacles" if crowded else "NotObstacles")
     return tuple(events)
 
@@ -187,6 +217,8 @@ class SmartMonitors:
                     self.options.corruption_mode,
                 )
                 figures["corruption"] = corr
+        if scan is not None and self.options.crowd_near_m is not None:
+            figures["near_share"] = near_share(scan, self.options.crowd_near_m)
         return MonitorOutput(events=decide(figures, self.options), figures=figures)
 
 

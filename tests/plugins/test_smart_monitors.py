@@ -18,6 +18,7 @@ from smartloc_smart_monitors import (
     SmartMonitors,
     beam_agreement,
     decide,
+    near_share,
     sample_spread_mm2,
 )
 
@@ -140,3 +141,45 @@ def test_figures_reported_by_the_localizer_win() -> None:
     out = mon.evaluate(view)
     assert out.events == ("LocSucc", "NotObstacles")
     assert out.figures["v_s_m2"] == pytest.approx(20.0)
+
+
+def test_near_share_counts_valid_beams_only() -> None:
+    ranges = np.array([0.5, 0.9, 3.0, 20.0, np.nan, 1.2])  # 20.0 = no return, NaN invalid
+    scan = LaserScan(0.0, ranges, -1.0, 0.4, 20.0)
+    assert near_share(scan, 1.0) == pytest.approx(2 / 4)
+    assert near_share(LaserScan(0.0, np.full(3, 20.0), -1.0, 0.4, 20.0), 1.0) == 0.0
+
+
+def test_crowd_near_gate_tells_a_crowd_from_a_kidnapping() -> None:
+    """The same high corruption at the odometry pose: people round the robot, or a wrong pose."""
+    gated = SmartMonitorOptions(crowd_near_m=1.5, crowd_near_share=0.3)
+    lost = {"v_s_mm2": 1e6, "reliability": 0.2, "corruption": 0.7}
+    assert decide({**lost, "near_share": 0.45}, gated) == ("NotLocSucc", "Obstacles")
+    assert decide({**lost, "near_share": 0.05}, gated) == ("NotLocSucc", "NotObstacles")
+    assert decide(lost, gated) == ("NotLocSucc", "NotObstacles")  # no evidence, no crowd
+    assert decide({**lost, "near_share": 0.05}, OPTS) == ("NotLocSucc", "Obstacles")  # paper
+
+
+def test_crowd_near_gate_in_the_monitor() -> None:
+    from smartloc.maps.raycast import make_raycaster
+
+    grid = _room()
+    true = Pose2D(5.0, 5.0, 0.3)
+    angles = np.linspace(-math.pi / 2, math.pi / 2, 91)
+    clean = make_raycaster(grid, "exact").ranges(np.array([true]), angles, 20.0)[0]
+    crowd = np.asarray(clean, dtype=np.float64).copy()
+    crowd[10:70] = 0.6  # people standing round the robot
+    ctx = SetupContext(rng=np.random.default_rng(0))
+    opts = SmartMonitorOptions(raycast_method="exact", crowd_near_m=1.5, crowd_near_share=0.3)
+    mon = SmartMonitors(opts, ctx)
+    step = float(angles[1] - angles[0])
+    crowded = LaserScan(0.0, crowd, float(angles[0]), step, 20.0)
+    out = mon.evaluate(_view(crowded, grid, Pose2D(3.0, 6.0, 1.0), true))
+    assert out.figures["near_share"] == pytest.approx(60 / 91)
+    assert out.events[1] == "Obstacles"
+    # a kidnapping: the robot is elsewhere, the odometry pose is wrong, nobody is near
+    kidnapped = LaserScan(0.0, np.asarray(clean, dtype=np.float64), float(angles[0]), step, 20.0)
+    wrong = Pose2D(2.0, 8.0, 2.5)
+    out2 = mon.evaluate(_view(kidnapped, grid, wrong, wrong))
+    assert out2.figures["corruption"] > 0.5 and out2.figures["near_share"] < 0.3
+    assert out2.events[1] == "NotObstacles"
