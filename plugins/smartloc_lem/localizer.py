@@ -57,6 +57,7 @@ __all__ = [
     "LemMonitorOptions",
     "create_localizer",
     "create_monitor",
+    "world_lemset",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -247,21 +248,35 @@ def _inside(poly: FloatArray, point: tuple[float, float]) -> bool:
     return bool(np.count_nonzero(crosses & (x < xi)) % 2 == 1)
 
 
-def _world_lemset(options: LemLocalizerOptions, base_dir: Path) -> LemSet:
+def world_lemset(world_name: str, build_seed: int = 0, base_dir: Path | None = None) -> LemSet:
+    """The LEM set of a world's subdivisions, built as ``smartloc lem build`` builds it.
+
+    Args:
+        world_name: A bundled world name or a world file (relative to ``base_dir``).
+        build_seed: The build's seed (``lem build --seed``).
+        base_dir: Folder a relative world file resolves against (default: the current one).
+
+    Returns:
+        The LEM set.
+
+    Raises:
+        ConfigError: The world cannot be loaded.
+        PluginError: The world has no subdivisions.
+    """
     from smartloc.bench.lem import lemset_for_world
     from smartloc.sim.world import load_world
 
-    name = str(options.world)
+    name = world_name
     candidate = Path(name)
     if not candidate.is_absolute():
-        candidate = base_dir / candidate
+        candidate = (base_dir if base_dir is not None else Path.cwd()) / candidate
     world = load_world(candidate if candidate.is_file() else name)
     if not world.cells:
         raise PluginError(
             f"lem: world {world.name!r} has no convex subdivisions; add a 'subdivisions:'"
             " block to the world file (docs/simulator.md) or give a LEM set file as 'lemset'"
         )
-    lemset: LemSet = lemset_for_world(world, options.build_seed)
+    lemset: LemSet = lemset_for_world(world, build_seed)
     return lemset
 
 
@@ -277,7 +292,8 @@ def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> Lem
         PluginError: The world has no subdivisions.
     """
     if options.world is not None:
-        return LemLocalizer(options, _world_lemset(options, context.base_dir))
+        lemset = world_lemset(options.world, options.build_seed, context.base_dir)
+        return LemLocalizer(options, lemset)
     path = Path(str(options.lemset))
     if not path.is_absolute():
         path = context.base_dir / path

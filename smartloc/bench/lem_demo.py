@@ -24,7 +24,9 @@ Wall-clock seconds are measured on whatever load the machine has (see the envelo
 
 from __future__ import annotations
 
+import copy
 import statistics
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -50,6 +52,7 @@ __all__ = [
     "command",
     "judge_pairs",
     "run_lem_demo_bench",
+    "with_prebuilt_lemset",
     "without_lem_stage",
 ]
 
@@ -60,6 +63,20 @@ BAR_RATIO = 0.5
 LEM_LOCALIZERS = ("lem",)
 LEM_MONITORS = ("lem_monitor",)
 LEM_BEHAVIOURS = ("seed",)
+
+
+def _derive(path: Path, registry: Any, edit: Callable[[dict[str, Any]], str]) -> Any:
+    """Resolve a changed copy of a config file (relative paths still resolve beside it)."""
+    from smartloc.errors import ConfigError
+    from smartloc.runtime.config import resolve_config
+    from smartloc.yamlfile import load_yaml
+
+    doc = load_yaml(path, error_cls=ConfigError)
+    data = copy.deepcopy(dict(doc.data))
+    label = edit(data)
+    text = yaml.safe_dump(data, sort_keys=False)
+    derived = load_yaml(text, filename=f"{path} ({label})", error_cls=ConfigError)
+    return resolve_config(derived, registry, path=path)
 
 
 def without_lem_stage(config: str | Path, registry: Any, net: str = "smart_localization") -> Any:
@@ -82,33 +99,69 @@ def without_lem_stage(config: str | Path, registry: Any, net: str = "smart_local
         ConfigError: The config is invalid, or has no LEM stage to remove.
     """
     from smartloc.errors import ConfigError
-    from smartloc.runtime.config import resolve_config
-    from smartloc.yamlfile import load_yaml
 
     path = Path(config)
-    doc = load_yaml(path, error_cls=ConfigError)
-    data = dict(doc.data)
 
-    def keep(key: str, plugins: tuple[str, ...]) -> list[Any]:
-        parts = list(data.get(key) or [])
-        return [p for p in parts if not (isinstance(p, dict) and p.get("plugin") in plugins)]
+    def edit(data: dict[str, Any]) -> str:
+        before = sum(len(data.get(k) or []) for k in ("localizers", "monitors", "behaviours"))
+        for key, plugins in (
+            ("localizers", LEM_LOCALIZERS),
+            ("monitors", LEM_MONITORS),
+            ("behaviours", LEM_BEHAVIOURS),
+        ):
+            parts = list(data.get(key) or [])
+            data[key] = [
+                p for p in parts if not (isinstance(p, dict) and p.get("plugin") in plugins)
+            ]
+        if sum(len(data[k]) for k in ("localizers", "monitors", "behaviours")) == before:
+            raise ConfigError.single(
+                "the config has no LEM stage (no lem localizer, lem_monitor or seed behaviour)",
+                file=str(path),
+                hint="give the office-floor demo's config (smartloc/demo/office_floor.robot.yaml)",
+            )
+        data["net"] = net
+        return "without the LEM stage"
 
-    removed = {
-        "localizers": keep("localizers", LEM_LOCALIZERS),
-        "monitors": keep("monitors", LEM_MONITORS),
-        "behaviours": keep("behaviours", LEM_BEHAVIOURS),
-    }
-    if all(len(removed[k]) == len(data.get(k) or []) for k in removed):
-        raise ConfigError.single(
-            "the config has no LEM stage (no lem localizer, lem_monitor or seed behaviour)",
-            file=str(path),
-            hint="give the office-floor demo's config (smartloc/demo/office_floor.robot.yaml)",
-        )
-    data.update(removed)
-    data["net"] = net
-    text = yaml.safe_dump(data, sort_keys=False)
-    derived = load_yaml(text, filename=f"{path} (without the LEM stage)", error_cls=ConfigError)
-    return resolve_config(derived, registry, path=path)
+    return _derive(path, registry, edit)
+
+
+def with_prebuilt_lemset(config: str | Path, registry: Any, folder: Path) -> Any:
+    """The robot config with every ``lem`` localizer's ``world`` LEM set built once, into a file.
+
+    A ``lem`` localizer with ``world:`` builds its LEM set at start-up (seconds with
+    per-viewpoint templates); a benchmark running the config many times builds it here once,
+    saves it in ``folder`` and points the localizer's ``lemset`` at the file, which is the
+    same LEM set (the same builder and seed).
+
+    Args:
+        config: A robot config file.
+        registry: The plugins.
+        folder: Where to write the LEM set files (e.g. a temporary folder).
+
+    Returns:
+        The resolved :class:`~smartloc.runtime.LoadedConfig`.
+    """
+    from smartloc_lem.lemset import save_lemset
+    from smartloc_lem.localizer import world_lemset
+
+    path = Path(config)
+
+    def edit(data: dict[str, Any]) -> str:
+        for i, part in enumerate(data.get("localizers") or []):
+            if not isinstance(part, dict) or part.get("plugin") not in LEM_LOCALIZERS:
+                continue
+            options = dict(part.get("options") or {})
+            if "world" not in options:
+                continue
+            world = str(options.pop("world"))
+            lemset = world_lemset(world, int(options.pop("build_seed", 0)), path.parent)
+            file = folder / f"lemset_{i}.npz"
+            save_lemset(lemset, file)
+            options["lemset"] = str(file.resolve())
+            part["options"] = options
+        return "LEM sets prebuilt"
+
+    return _derive(path, registry, edit)
 
 
 def _median(values: list[float]) -> float | None:
@@ -209,7 +262,6 @@ def run_lem_demo_bench(
     Raises:
         ConfigError: A file is invalid, or the config has no LEM stage.
     """
-    from smartloc.demo import prepare_demo, run_demo
     from smartloc.demo.run import bundled_config_path, bundled_scenario_path
     from smartloc.registry import build_registry
 
@@ -219,30 +271,22 @@ def run_lem_demo_bench(
     baseline = without_lem_stage(config_path, registry)
     pairs: list[dict[str, Any]] = []
     t_all = time.perf_counter()
-    for seed in range(first, first + seeds):
-        lem_demo = prepare_demo(config_path, scenario_path, seed=seed, registry=registry)
-        glob_demo = prepare_demo(
-            baseline, scenario_path, seed=seed, sim_seed=lem_demo.sim_seed, registry=registry
-        )
-        row: dict[str, Any] = {
-            "seed": seed,
-            "sim_seed": lem_demo.sim_seed,
-            "start": list(lem_demo.start),
-        }
-        for name, demo in (("lem", lem_demo), ("global", glob_demo)):
-            if duration_s is not None:
-                demo.cycles = max(1, min(demo.cycles, round(duration_s * _rate(demo))))
-            t0 = time.perf_counter()
-            result = run_demo(demo)
-            row[name] = _variant(result, time.perf_counter() - t0)
-            row["cycles"] = result.story.cycles
-        pairs.append(row)
-        if on_seed is not None:
-            on_seed(row)
+    with tempfile.TemporaryDirectory(prefix="smartloc-lem-demo-") as tmp:
+        with_lem = with_prebuilt_lemset(config_path, registry, Path(tmp))
+        build_s = time.perf_counter() - t_all
+        for seed in range(first, first + seeds):
+            pairs.append(_pair(with_lem, baseline, scenario_path, seed, duration_s, registry))
+            if on_seed is not None:
+                on_seed(pairs[-1])
     total = time.perf_counter() - t_all
     return result_envelope(
         "lem-demo",
-        {"pairs": pairs, "bar": judge_pairs(pairs), "seconds": round(total, 3)},
+        {
+            "pairs": pairs,
+            "bar": judge_pairs(pairs),
+            "seconds": round(total, 3),
+            "lemset_build_seconds": round(build_s, 3),
+        },
         params={
             "seeds": seeds,
             "first": first,
@@ -257,6 +301,35 @@ def run_lem_demo_bench(
             "wall-clock seconds on a shared machine; see the envelope's load average",
         ],
     )
+
+
+def _pair(
+    with_lem: Any,
+    baseline: Any,
+    scenario: Path,
+    seed: int,
+    duration_s: float | None,
+    registry: Any,
+) -> dict[str, Any]:
+    from smartloc.demo import prepare_demo, run_demo
+
+    lem_demo = prepare_demo(with_lem, scenario, seed=seed, registry=registry)
+    glob_demo = prepare_demo(
+        baseline, scenario, seed=seed, sim_seed=lem_demo.sim_seed, registry=registry
+    )
+    row: dict[str, Any] = {
+        "seed": seed,
+        "sim_seed": lem_demo.sim_seed,
+        "start": list(lem_demo.start),
+    }
+    for name, demo in (("lem", lem_demo), ("global", glob_demo)):
+        if duration_s is not None:
+            demo.cycles = max(1, min(demo.cycles, round(duration_s * _rate(demo))))
+        t0 = time.perf_counter()
+        result = run_demo(demo)
+        row[name] = _variant(result, time.perf_counter() - t0)
+        row["cycles"] = result.story.cycles
+    return row
 
 
 def _rate(demo: Any) -> float:

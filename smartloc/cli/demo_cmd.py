@@ -52,6 +52,18 @@ def _story_table(story: Any, records: tuple[dict[str, Any], ...]) -> Table:
     table = Table(title="What happened", show_lines=False)
     table.add_column("step")
     table.add_column("when")
+    lem = story.lem
+    if lem is not None:
+
+        def judged(region: str | None, right: bool | None, truth: str | None) -> str:
+            if right is None:
+                return ""
+            return f": {region} (right)" if right else f": {region} (wrong: robot in {truth})"
+
+        located = judged(lem.located_region, lem.located_right, lem.located_truth)
+        seeded = judged(lem.seeded_region, lem.seeded_right, lem.seeded_truth)
+        table.add_row("SubdivisionLocated (LEM)", at(lem.located) + located)
+        table.add_row("  MCL seeded in the subdivision", at(lem.seeded) + seeded)
     s = story.start
     table.add_row("first LocSucc (planned motion)", at(s.first_locsucc))
     table.add_row("first right absolute pose", at(s.first_right_absolute))
@@ -71,22 +83,6 @@ def _story_table(story: Any, records: tuple[dict[str, Any], ...]) -> Table:
         table.add_row("  detected (NotLocSucc)", at(k.detected))
         n = "" if k.cycles_to_recover is None else f", {k.cycles_to_recover} cycles later"
         table.add_row("  recovered (right absolute pose)", at(k.recovered) + n)
-    lem = story.lem
-    if lem is not None:
-        right = {None: "", True: ", right", False: ", wrong"}
-        table.add_row(
-            "SubdivisionLocated (LEM)",
-            at(lem.located)
-            + ("" if lem.located is None else f": {lem.located_region}{right[lem.located_right]}"
-               f" (robot in {lem.located_truth})"),
-        )  # fmt: skip
-        table.add_row(
-            "  MCL seeded in the subdivision",
-            at(lem.seeded)
-            + ("" if lem.seeded is None else f": {lem.seeded_region}{right[lem.seeded_right]}"),
-        )  # fmt: skip
-        table.add_row("  LocSucc after the seeding", at(lem.locsucc_after_seeding))
-        table.add_row("  right absolute pose after it", at(lem.right_absolute_after_seeding))
     return table
 
 

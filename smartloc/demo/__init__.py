@@ -28,6 +28,7 @@ from smartloc.demo.run import (
     lem_context,
     prepare_demo,
     run_demo,
+    start_pose,
 )
 from smartloc.demo.scenario import (
     CrowdSpec,
@@ -75,5 +76,6 @@ __all__ = [
     "pose_error",
     "prepare_demo",
     "run_demo",
+    "start_pose",
     "tell_story",
 ]

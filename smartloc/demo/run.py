@@ -61,6 +61,7 @@ __all__ = [
     "lem_context",
     "prepare_demo",
     "run_demo",
+    "start_pose",
 ]
 
 #: The world of ``smartloc demo`` without ``--world``.
@@ -163,6 +164,26 @@ def _simulator_options(loaded: LoadedConfig) -> SimulatorSourceOptions:
     return opts
 
 
+def start_pose(
+    scenario: DemoScenario, world: SimWorld, sim_seed: int
+) -> tuple[float, float, float] | None:
+    """The start a scenario asks for: ``start: random`` drawn from the simulator's seed.
+
+    Args:
+        scenario: The scenario.
+        world: The world it runs in.
+        sim_seed: The simulator's seed.
+
+    Returns:
+        ``(x m, y m, heading deg)`` for a random start, else ``None`` (the scenario's fixed
+        start or the world's, as :func:`~smartloc.demo.scenario.apply_scenario` applies).
+    """
+    if scenario.start != "random":
+        return None
+    rng = np.random.default_rng(np.random.SeedSequence([sim_seed, _START_STREAM]))
+    return draw_start(world, scenario.start_clearance_m, rng)
+
+
 def _check_people(loaded: LoadedConfig, opts: SimulatorSourceOptions, world: SimWorld) -> None:
     most = world.model.people.max_count
     if opts.people is not None and opts.people > most:
@@ -231,11 +252,7 @@ def prepare_demo(
             if opts.seed is not None
             else int(source_generator(loaded, run_seed).integers(0, 2**31 - 1))
         )
-    start = None
-    if story_scenario.start == "random":
-        rng = np.random.default_rng(np.random.SeedSequence([sim_seed, _START_STREAM]))
-        start = draw_start(base, story_scenario.start_clearance_m, rng)
-    sim_world = apply_scenario(base, story_scenario, start)
+    sim_world = apply_scenario(base, story_scenario, start_pose(story_scenario, base, sim_seed))
     sim = Simulator(sim_world, opts.sim, seed=sim_seed, people=opts.people)
     cycles = max(1, round(story_scenario.duration_s * opts.sim.laser.rate_hz))
     source = SimulatorSource(sim, "scan", cycles)

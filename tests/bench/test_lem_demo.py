@@ -8,26 +8,53 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+import yaml
 from click.testing import CliRunner
 
-from smartloc.bench.lem_demo import BAR_RATIO, judge_pairs, without_lem_stage
+from smartloc.bench.lem_demo import (
+    BAR_RATIO,
+    judge_pairs,
+    with_prebuilt_lemset,
+    without_lem_stage,
+)
 from smartloc.cli import main
 from smartloc.demo import bundled_config_path, prepare_demo
 from smartloc.errors import ConfigError
 from smartloc.registry import build_registry
+from smartloc_lem.lemset import load_lemset
 
 
-def test_the_global_run_drops_only_the_lem_stage() -> None:
+@pytest.fixture(scope="module")
+def prebuilt(tmp_path_factory: pytest.TempPathFactory) -> tuple[Any, Path]:
+    folder = tmp_path_factory.mktemp("lemsets")
+    office = bundled_config_path("office_floor")
+    return with_prebuilt_lemset(office, build_registry(), folder), folder
+
+
+def test_the_lem_set_is_built_once_into_a_file(prebuilt: tuple[Any, Path]) -> None:
+    loaded, folder = prebuilt
+    lem = next(p for p in loaded.localizers if p.name == "lem")
+    assert lem.options.world is None and lem.options.lemset is not None
+    assert Path(lem.options.lemset).parent == folder.resolve()
+    assert len(load_lemset(lem.options.lemset)) == 26
+    office = yaml.safe_load(bundled_config_path("office_floor").read_text(encoding="utf-8"))
+    own = next(p for p in office["localizers"] if p["plugin"] == "lem")["options"]
+    kept = {k: v for k, v in own.items() if k != "world"}
+    assert {k: getattr(lem.options, k) for k in kept} == kept
+    assert loaded.base_dir == bundled_config_path("office_floor").parent
+
+
+def test_the_global_run_drops_only_the_lem_stage(prebuilt: tuple[Any, Path]) -> None:
     registry = build_registry()
     office = bundled_config_path("office_floor")
-    lem = prepare_demo(office, seed=5, registry=registry)
+    lem = prepare_demo(prebuilt[0], seed=5, registry=registry)
     glob = without_lem_stage(office, registry)
     assert glob.net.name == "smart_localization" and lem.loaded.net.name == "lem_then_mcl"
     assert [p.name for p in glob.localizers] == ["mcl", "dead_reckoning"]
     assert [p.name for p in glob.monitors] == ["smart_monitors"]
     names = [p.name for p in lem.loaded.behaviours]
     assert [p.name for p in glob.behaviours] == [n for n in names if n != "seed"]
-    # MCL, its sensor model and the simulator options are the same objects' values
+    # MCL, its sensor model and the simulator options are the same
     assert glob.localizers[0].options == lem.loaded.localizers[0].options
     assert glob.monitors[0].options == lem.loaded.monitors[0].options
     assert glob.source.options == lem.loaded.source.options
@@ -80,5 +107,6 @@ def test_tiny_run_gives_pure_json_with_both_variants(tmp_path: Path) -> None:
         assert 1 <= row["time_to_absolute"] <= 20
         assert row["censored"] == (row["first_right_absolute"] is None)
     assert "seeded_right" in pair["lem"] and "seeded_right" not in pair["global"]
+    assert doc["results"]["lemset_build_seconds"] > 0
     bar = doc["results"]["bar"]
     assert bar["seeds"] == 1 and result.exit_code == (0 if bar["ok"] else 1)

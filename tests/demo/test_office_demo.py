@@ -113,4 +113,5 @@ def test_the_story_says_whether_lem_was_right(
     console.print(_story_table(result.story, result.records))
     text = console.export_text()
     assert "SubdivisionLocated (LEM)" in text and "MCL seeded in the subdivision" in text
+    assert text.index("SubdivisionLocated") < text.index("first LocSucc")
     assert f"cycle {lem.seeded} " in text

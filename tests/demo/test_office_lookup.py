@@ -11,6 +11,7 @@ import pytest
 from smartloc.demo import (
     DEFAULT_WORLD,
     DEMO_WORLDS,
+    DemoRun,
     LemContext,
     apply_scenario,
     bundled_config_path,
@@ -18,6 +19,7 @@ from smartloc.demo import (
     draw_start,
     load_scenario,
     prepare_demo,
+    start_pose,
     tell_story,
 )
 from smartloc.errors import ConfigError
@@ -37,8 +39,14 @@ def test_each_demo_world_has_its_bundled_pair() -> None:
     assert bundled_config_path("corridor") == bundled_config_path()  # no demo of its own
 
 
-def test_office_floor_world_picks_its_config_and_scenario() -> None:
-    demo = prepare_demo(world="office_floor")
+@pytest.fixture(scope="module")
+def office() -> DemoRun:
+    """One prepared office demo (building its LEM set takes seconds)."""
+    return prepare_demo(world="office_floor", seed=3)
+
+
+def test_office_floor_world_picks_its_config_and_scenario(office: DemoRun) -> None:
+    demo = office
     assert demo.config_path == bundled_config_path("office_floor")
     assert demo.scenario_path == bundled_scenario_path("office_floor")
     assert demo.world.name == "office_floor"
@@ -66,25 +74,35 @@ def test_a_world_without_a_demo_runs_under_the_halls_config_or_says_why() -> Non
 
 
 def test_an_explicit_config_brings_its_worlds_scenario() -> None:
-    demo = prepare_demo(bundled_config_path("office_floor"), seed=1)
+    from smartloc.bench.lem_demo import without_lem_stage
+    from smartloc.registry import build_registry
+
+    registry = build_registry()
+    # the office config (without its LEM stage, which would build the LEM set): its world
+    loaded = without_lem_stage(bundled_config_path("office_floor"), registry)
+    demo = prepare_demo(loaded, seed=1, registry=registry)
     assert demo.scenario_path == bundled_scenario_path("office_floor")
     assert demo.world.name == "office_floor"
+    assert demo.config_path == bundled_config_path("office_floor")
 
 
-def test_random_start_is_drawn_from_the_simulator_seed_inside_a_subdivision() -> None:
-    a = prepare_demo(world="office_floor", seed=3)
-    b = prepare_demo(world="office_floor", seed=3)
-    c = prepare_demo(world="office_floor", seed=4)
-    assert a.start == b.start != c.start
-    same_sim = prepare_demo(world="office_floor", seed=9, sim_seed=a.sim_seed)
-    assert same_sim.start == a.start
-    world = a.world
-    for demo in (a, c):
-        x, y, heading = demo.start
-        assert world.clearance_at(x, y) >= demo.scenario.start_clearance_m
+def test_random_start_is_drawn_from_the_simulator_seed_inside_a_subdivision(
+    office: DemoRun,
+) -> None:
+    world, scenario = load_world("office_floor"), office.scenario
+    assert office.start == start_pose(scenario, world, office.sim_seed)
+    assert office.source.simulator.world.model.robot.start == office.start
+    a = start_pose(scenario, world, 11)
+    assert a == start_pose(scenario, world, 11) != start_pose(scenario, world, 12)
+    for sim_seed in range(20):
+        pose = start_pose(scenario, world, sim_seed)
+        assert pose is not None
+        x, y, heading = pose
+        assert world.clearance_at(x, y) >= scenario.start_clearance_m
         assert any(point_in_polygon([[x, y]], cell.polygon)[0] for cell in world.cells)
         assert -180.0 <= heading <= 180.0
-        assert demo.source.simulator.world.model.robot.start == demo.start
+    hall = load_scenario(bundled_scenario_path())
+    assert start_pose(hall, load_world("exhibition_hall"), 5) is None  # start: world
 
 
 def test_draw_start_refuses_an_impossible_clearance() -> None:
@@ -167,3 +185,26 @@ def test_the_lem_checks_fail_when_locsucc_came_first(tmp_path: Path) -> None:
     assert story.lem is not None and story.lem.seeded_right is None
     assert story.lem.located_right is True
     assert story.wrong_absolute == 1
+
+
+def test_docs_explain_every_office_option_the_hall_does_not_share(repo_root: Path) -> None:
+    import yaml
+
+    page = (repo_root / "docs" / "demo.md").read_text(encoding="utf-8")
+    section = page[page.index("## The office floor") :]
+    rows = [line for line in section.splitlines() if line.startswith("| `")]
+
+    def options(world: str) -> dict[tuple[str, str], Any]:
+        config = yaml.safe_load(bundled_config_path(world).read_text(encoding="utf-8"))
+        parts = [*config["localizers"], *config["monitors"]]
+        return {(p["plugin"], k): v for p in parts for k, v in p.get("options", {}).items()}
+
+    hall = options("exhibition_hall")
+    own = {key for key, value in options("office_floor").items() if hall.get(key) != value}
+    assert own, "the office config differs from the hall's in nothing?"
+    missing = [
+        f"{plugin}.{key}"
+        for plugin, key in sorted(own)
+        if not any(f"`{plugin}.{key}`" in r for r in rows)
+    ]
+    assert not missing, f"docs/demo.md's office section does not explain {missing}"
