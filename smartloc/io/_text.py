@@ -30,8 +30,10 @@ def open_text(path: str | Path) -> IO[str]:
     """
     p = Path(path)
     try:
-        with p.open("rb") as probe:
-            magic = probe.read(2)
+        raw = p.open("rb")
+        # Peek, not read: the file is opened once, so a pipe or FIFO (``<(zcat log.gz)``) loses
+        # nothing to the probe.
+        magic = raw.peek(2)[:2]
     except FileNotFoundError:
         raise InputFileError.single(
             "file not found", file=str(path), hint="check the path (relative to where you run)"
@@ -41,8 +43,22 @@ def open_text(path: str | Path) -> IO[str]:
     except OSError as exc:
         raise InputFileError.single(f"cannot read: {exc.strerror}", file=str(path)) from None
     if magic == _GZIP_MAGIC:
-        return io.TextIOWrapper(gzip.open(p, "rb"), encoding="utf-8", errors="replace")
-    return p.open("r", encoding="utf-8", errors="replace")
+        return io.TextIOWrapper(_GzipOwningFile(raw), encoding="utf-8", errors="replace")
+    return io.TextIOWrapper(raw, encoding="utf-8", errors="replace")
+
+
+class _GzipOwningFile(gzip.GzipFile):
+    """A gzip reader over an open binary file that it closes with itself."""
+
+    def __init__(self, raw: IO[bytes]) -> None:
+        super().__init__(fileobj=raw, mode="rb")
+        self._raw = raw
+
+    def close(self) -> None:
+        try:
+            super().close()
+        finally:
+            self._raw.close()
 
 
 def read_lines(path: str | Path) -> Iterator[tuple[int, str]]:
