@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from smartloc.errors import InputFileError
 from smartloc.io._text import LineIssues
 from smartloc.io.records import LaserScan, OdometryReading, TruePose
 
@@ -81,6 +82,14 @@ def read_log(
     from smartloc.io.cmu import looks_like_cmu, read_cmu
     from smartloc.io.rosbag import looks_like_rosbag, read_rosbag
 
+    if Path(path).exists() and not Path(path).is_file() and not Path(path).is_dir():
+        # A pipe or FIFO (``<(zcat log.gz)``, /dev/stdin): the format is detected by reading
+        # the first line, and a pipe cannot be read twice - the log would lose its start.
+        raise InputFileError.single(
+            "a text log cannot be read from a pipe (its format is detected by a first pass)",
+            file=str(path),
+            hint="save it to a file first; gzip-compressed logs are read directly",
+        )
     if looks_like_rosbag(path):
         return read_rosbag(path, scan_topic=scan_topic, odom_topic=odom_topic)
     if looks_like_cmu(path):
