@@ -13,9 +13,11 @@ input, or text instead of JSON); the others keep the bar from regressing.
 
 from __future__ import annotations
 
+import contextlib
 import gzip
 import json
 import os
+import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -297,3 +299,47 @@ def test_map_build_on_a_missing_log_leaves_no_output_folder(tmp_path: Path) -> N
     result = CliRunner().invoke(main, args)
     assert result.exit_code == 2
     assert not out.exists()
+
+
+def _fifo_feeding(path: Path, data: bytes) -> threading.Thread:
+    """Make ``path`` a FIFO and write ``data`` into it from a thread once a reader opens it."""
+    os.mkfifo(path)
+
+    def feed() -> None:
+        with contextlib.suppress(BrokenPipeError), path.open("wb") as fifo:
+            fifo.write(data)
+
+    thread = threading.Thread(target=feed, daemon=True)
+    thread.start()
+    return thread
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs POSIX FIFOs")
+@pytest.mark.parametrize("compress", [False, True], ids=["plain", "gzip"])
+def test_a_trajectory_read_from_a_pipe_loses_nothing(tmp_path: Path, compress: bool) -> None:
+    """Was broken: the gzip probe read a buffer-full of the pipe, and the poses in it were lost.
+
+    ``smartloc eval relations <(zcat intel-910-gmapping.tum.gz) intel-910.relations`` used 86
+    of the 92 relations without a word (the first 8 KB of poses were gone).
+    """
+    text = "".join(_TUM.format(t=i) for i in range(400)).encode()
+    (tmp_path / "ref.tum").write_bytes(text)
+    feeder = _fifo_feeding(tmp_path / "pipe", gzip.compress(text) if compress else text)
+    args = ["eval", "ate", str(tmp_path / "pipe"), str(tmp_path / "ref.tum"), "--format", "json"]
+    result = CliRunner().invoke(main, args)
+    feeder.join(timeout=10)
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["poses_used"] == 400
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs POSIX FIFOs")
+def test_a_laser_log_from_a_pipe_is_refused_not_cut(tmp_path: Path) -> None:
+    """Was broken: format detection read the pipe's start, so the log lost its first scans."""
+    log = "".join(_FLASER.format(t=i) for i in range(2000)).encode()
+    feeder = _fifo_feeding(tmp_path / "pipe", log)
+    result = CliRunner().invoke(main, ["log", "info", str(tmp_path / "pipe")])
+    os.close(os.open(tmp_path / "pipe", os.O_RDONLY | os.O_NONBLOCK))  # release the feeder
+    feeder.join(timeout=5)
+    assert result.exit_code == 2
+    assert "cannot be read from a pipe" in result.stderr
+    assert "save it to a file first" in result.stderr
