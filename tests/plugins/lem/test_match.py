@@ -6,6 +6,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from smartloc.bench.lem import TrialOptions, make_trials, trial_points
 from smartloc_lem.match import match
@@ -88,3 +90,28 @@ def test_the_tlem_itself_matches_its_subdivision_at_any_heading(
             if name in ("E2", "E4", "E19"):
                 err = (-dsm.angle[j] - heading + np.pi) % (2 * np.pi) - np.pi
                 assert abs(err) < np.radians(8)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    st.integers(min_value=0, max_value=2**32 - 1),
+    st.integers(min_value=3, max_value=400),
+)
+def test_any_point_set_gives_probabilities_and_own_views(
+    office_lemset: Any, seed: int, count: int
+) -> None:
+    """Invariants of a step on arbitrary points: rates in [0, 1], distributions sum to 1, each
+    subdivision's best template is one of its own, and the pooled rate is that template's."""
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(-5.0, 5.0, (count, 2))
+    ranges = np.hypot(pts[:, 0], pts[:, 1])
+    m = match(office_lemset, pts, ranges)
+    views = office_lemset.views
+    assert np.array_equal(views.owner[m.view], np.arange(len(office_lemset)))
+    for v in (m.p_rpt, m.p_2d, m.p_dir):
+        assert np.all((v >= 0) & (v <= 1 + 1e-6))
+    assert m.single.sum() == pytest.approx(1.0)
+    assert m.likelihood.sum() == pytest.approx(1.0)
+    pooled = m.p_rpt * m.p_2d
+    if pooled.sum() > 0:
+        assert m.likelihood == pytest.approx(pooled / pooled.sum(), abs=1e-9)
