@@ -28,6 +28,10 @@ localizers:
       estimate: mean
       alpha_slow: 0.01               # augmented MCL: inject samples when the match
       alpha_fast: 0.3                # drops (a kidnapping) [R, Thrun et al. 8.3.5]
+      doubt_injection: 0.5           # while the global belief fails the monitors' reliability
+      doubt_reliability: 0.6         # test (reliability_min below), redraw half the samples
+      doubt_spread_m2: 1000.0        # at every update, however spread the belief (sensor resetting)
+      injection_candidates: 5        # each injected sample: the best-fitting of 5 uniform draws
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:
