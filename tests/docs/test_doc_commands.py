@@ -191,7 +191,9 @@ def test_the_command_and_its_options_exist(command: DocCommand) -> None:
 NOT_RUN: dict[str, str] = {
     "smartloc bench": "a benchmark (minutes; its options are checked statically)",
     "smartloc demo": "the closed-loop demo (tested in tests/demo)",
-    "smartloc replay": "a replay of a real log (tests/cli/test_replay_cmd.py)",
+    "smartloc replay ../shared": "a replay of a real log (tests/cli/test_replay_cmd.py)",
+    "smartloc replay intel.bag": "needs the bag written above",
+    "smartloc replay LOG": "a synopsis",
     "smartloc map build ../shared/data/laser/intel-910-raw.clf.gz": "maps all 910 Intel scans",
     "smartloc map build ../shared/data/laser/cmu-wean": "maps a whole Wean log",
     "smartloc map overlay runs/wean/map.yaml": "needs the Wean map built above",
@@ -224,6 +226,8 @@ EXPECTED_STATUS: dict[str, int] = {
     "smartloc verify docs/examples/livelock_net.yaml": 1,
     'smartloc net run nets/smart_localization.yaml --events "LocSuc,NotObstacles"': 2,
     'smartloc verify nets/smart_localization.yaml -p "AG (P13 -> AX[LocSuc] P9)"': 2,
+    "smartloc eval ate missing.tum missing.tum --format json": 2,
+    "smartloc replay run.log --max-scans -1 --format json": 2,
 }
 
 #: Output lines that change from run to run (timings) are not compared.
@@ -326,7 +330,7 @@ def test_the_fast_commands_of_the_page_run(
             skipped.append(f"{command.id}: {why}")
             continue
         argv, redirect = _argv(command.text, cwd)
-        result = CliRunner(env={"COLUMNS": "200"}).invoke(main, argv)
+        result = CliRunner(env={"COLUMNS": "200"}).invoke(main, argv, prog_name="smartloc")
         where = f"{command.id}: `{command.text}`"
         assert result.exception is None or isinstance(result.exception, SystemExit), (
             f"{where}: traceback {result.exception!r}"
