@@ -136,8 +136,9 @@ class MclOptions(BaseModel):
     doubt_spread_m2: float = Field(
         3.0,
         gt=0,
-        description="v(s) in m² below which the global belief counts as converged; set it to "
-        "the monitors' v threshold [G].",
+        description="v(s) in m² below which a global belief that fails the reliability test "
+        "is doubted: the monitors' v threshold doubts only converged beliefs, a value above the "
+        "map's uniform spread every belief that fails the test (sensor resetting) [G].",
     )
     injection_candidates: int = Field(
         1,
