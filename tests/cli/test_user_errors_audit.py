@@ -100,6 +100,11 @@ def _case(case_id: str, command: str, *shows: str) -> Case:
 
 
 CASES = [
+    # --- usage (was broken with --format json: click's text on stderr, nothing on stdout)
+    _case("unknown-command", "nosuch", "No such command 'nosuch'"),
+    _case("unknown-subcommand", "net nosuch", "No such command 'nosuch'"),
+    _case("missing-argument", "net check", "Missing argument"),
+    _case("unknown-option", "verify " + str(NET) + " --colour red", "--colour"),
     # --- nets: every reading command shares the readers; one command per input kind.
     _case("net-check-missing", "net check {d}/absent.yaml", "absent.yaml", "file not found"),
     _case("net-show-folder", "net show {d}/adir", "adir"),
