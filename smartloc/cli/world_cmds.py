@@ -135,6 +135,7 @@ def check(world_name: str, fmt: str) -> None:
     show_default=True,
     help="With --at: the robot's motion mode.",
 )
+@click.option("--overwrite", is_flag=True, help="Replace OUTPUT if it exists.")
 @format_option
 def render(
     world_name: str,
@@ -146,6 +147,7 @@ def render(
     people: int | None,
     seed: int,
     mode: Literal["random", "planned", "stop"],
+    overwrite: bool,
     fmt: str,
 ) -> None:
     """Draw a world: walls, obstacles, subdivisions with their ids, people's routes.
@@ -160,9 +162,14 @@ def render(
       smartloc world render exhibition_hall -o run.png --trajectory out/truth.tum
       smartloc world render exhibition_hall -o crowd.png --at 90 --people 20 --seed 4
     """
+    from smartloc.errors import OutputFileError
     from smartloc.sim.render import render_world
     from smartloc.sim.world import load_world
 
+    if output.exists() and not overwrite:
+        raise OutputFileError(
+            f"{output} exists; nothing was written (hint: choose another -o, or pass --overwrite)"
+        )
     w = load_world(world_name)
     truth = None
     if trajectory is not None:
