@@ -34,6 +34,7 @@ __all__ = ["overlay"]
     default=None,
     help="Exit 1 when fewer built cells than this fraction lie on a given wall.",
 )
+@click.option("--force", is_flag=True, help="Replace the --image file if it exists.")
 @format_option
 @click.pass_context
 def overlay(
@@ -43,6 +44,7 @@ def overlay(
     tolerance: float,
     image: Path | None,
     min_fraction: float | None,
+    force: bool,
     fmt: str,
 ) -> None:
     """Align BUILT_FILE onto GIVEN_FILE (ROS YAML or wean.dat) and measure the overlay.
@@ -57,11 +59,15 @@ def overlay(
       smartloc map overlay runs/wean/map.yaml ../shared/data/laser/cmu-wean/wean.dat.gz \\
           --image runs/wean/overlay.png
     """
-    from smartloc.errors import UserError
+    from smartloc.errors import OutputFileError, UserError
     from smartloc.mapping.overlay import OverlayOptions, overlay_maps, render_overlay
     from smartloc.maps.formats import load_map
     from smartloc.maps.image_map import write_image
 
+    if image is not None and image.exists() and not force:
+        raise OutputFileError(
+            f"{image} exists; nothing was written (hint: choose another --image, or pass --force)"
+        )
     built = load_map(built_file)
     given = load_map(given_file)
     try:
