@@ -203,6 +203,13 @@ CASES = [
     _case("log-odometry-output-under-a-file", "log odometry {d}/carmen_bad.log -o {d}/ok.tum/o"),
     _case("log-odometry-missing", "log odometry {d}/absent.log -o {d}/o.tum", "absent.log"),
     _case("sim-out-under-a-file", "sim corridor --steps 2 --out {d}/ok.tum/sim", "ok.tum/sim"),
+    # was broken: these replaced an existing file without being asked (exit 0).
+    _case("world-render-existing-output", "world render corridor -o {d}/ok.tum", "exists"),
+    _case(
+        "map-overlay-existing-image",
+        "map overlay {d}/absent.yaml {d}/absent.yaml --image {d}/ok.tum",
+        "ok.tum exists",
+    ),
     # was broken: world schema had no --format, and a bad -o was a traceback.
     _case("world-schema-output-under-a-file", "world schema -o {d}/ok.tum/s.json", "ok.tum"),
 ]
