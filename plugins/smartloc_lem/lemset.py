@@ -35,7 +35,7 @@ from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from smartloc.errors import Diagnostic, LemSetFileError
 from smartloc_lem.orientation import OrientationOptions, evr_vectors
@@ -60,7 +60,7 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 
 #: Version of the ``.npz`` layout; bump it when the arrays change.
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 
 
 class LemOptions(BaseModel):
@@ -79,7 +79,7 @@ class LemOptions(BaseModel):
     bearing_noise_deg: float = Field(
         4.33, ge=0, description="Bearing noise σ, degrees (15° cone / √12) [G]."
     )
-    rotations: int = Field(72, ge=4, description="K, 2DSM rotations (5° steps) [G].")
+    rotations: int = Field(72, ge=4, description="K, 2DSM rotations (5° steps; even) [G].")
     wall_step_m: float = Field(0.05, gt=0, description="Wall point spacing for EVR, metres [G].")
     wall_tolerance_m: float = Field(
         1e-3, gt=0, description="An edge within this of a wall is a wall, metres [G]."
@@ -118,6 +118,15 @@ class LemOptions(BaseModel):
         0.5, gt=0, description="Join scan neighbours closer than this, metres [G]."
     )
     orientation: OrientationOptions = Field(default_factory=OrientationOptions)
+
+    @field_validator("rotations")
+    @classmethod
+    def _even_rotations(cls, v: int) -> int:
+        if v % 2:
+            raise ValueError(
+                f"K (rotations) must be even so that θ + 180° is one of the rotations, got {v}"
+            )
+        return v
 
 
 @dataclass(frozen=True, eq=False)
@@ -443,8 +452,9 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
         else:  # the subdivision's TLEM is its one template
             vps = np.asarray(centre, dtype=np.float64)[None, :]
             vr = np.rint(rings[-1] * _ring_cells(t.size))[None].astype(np.uint16)
-            vrows = np.count_nonzero(rot, axis=2).astype(np.uint16)[None]
-            vcols = np.count_nonzero(rot, axis=1).astype(np.uint16)[None]
+            half = k // 2  # θ + π is the reversed profile (views module)
+            vrows = np.count_nonzero(rot[:half], axis=2).astype(np.uint16)[None]
+            vcols = np.count_nonzero(rot[:half], axis=1).astype(np.uint16)[None]
         v_owner.append(np.full(len(vps), j, dtype=np.intp))
         v_points.append(vps)
         v_ring.append(vr)
@@ -654,8 +664,8 @@ def _views_ok(data: dict[str, npt.NDArray[np.generic]], m: int, options: LemOpti
         and bool(np.all(np.diff(owner) >= 0))
         and data["view_points"].shape == (v, 2)
         and data["view_ring"].shape == (v, size // 2 + 1)
-        and data["view_rows"].shape == (v, options.rotations, size)
-        and data["view_cols"].shape == (v, options.rotations, size)
+        and data["view_rows"].shape == (v, options.rotations // 2, size)
+        and data["view_cols"].shape == (v, options.rotations // 2, size)
         and data["view_rows"].dtype == np.uint16
         and data["view_cols"].dtype == np.uint16
         and data["view_ring"].dtype == np.uint16

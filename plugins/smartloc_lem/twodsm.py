@@ -95,8 +95,8 @@ def two_dsm_normalised(
 ) -> TwoDsmResult:
     """:func:`two_dsm` against targets already normalised (:func:`smartloc_lem.views.normalise`).
 
-    The correlations of all ``V·K`` rotated targets are one matrix-vector product each for
-    rows and columns (float32).
+    The correlations of all ``V·K`` rotated targets are one float32 matrix-vector product
+    each for rows and columns.
 
     Args:
         current_rows: ``(D,)`` current ``w_r``.

@@ -15,7 +15,10 @@ the sensor range), and the sweep is drawn *exactly like a CLEM*
 Everything the online step needs is precomputed and vectorised: the RPT ring vectors and the
 2DSM row/column profiles of every view at the ``K`` rotations ``θ_i`` (as the paper
 precomputes its rotated TLEMs), stored as counts and, in memory, as zero-mean unit-norm rows
-so that Eq. (3) against all views and rotations is one ``(V·K, D)·(D,)`` product. A view's
+so that Eq. (3) against all views and rotations is one ``(V·K, D)·(D,)`` product. Turning a
+centred LEM by ``θ + π`` reverses its row and column profiles (the template's cell centres
+are symmetric about ``P_b``), so the file and the build hold only ``θ_1..θ_{K/2}`` and the
+other half is mirrored when the set is loaded [R, exact]. A view's
 rotated profiles are the projections of its turned occupied cells
 (:func:`rotated_profiles`) [G] rather than ``K`` re-rasterisations. (Turning the *current*
 LEM by ``−θ_i`` instead would store ``K`` times less, but measured 4–5 points lower top-1 on
@@ -75,11 +78,13 @@ class ViewTemplates:
         owner: ``(V,)`` subdivision index of each view (non-decreasing).
         points: ``(V, 2)`` viewpoint positions (world), metres; for a paper TLEM its LEM centre.
         ring_counts: ``(V, D/2 + 1)`` occupied cells per RPT ring.
-        row_counts: ``(V, K, D)`` occupancy per template row at ``θ_i = i·2π/K``
-            (:func:`rotated_profiles` units; the paper's TLEMs: cells).
-        col_counts: ``(V, K, D)`` the same per template column.
+        row_counts: ``(V, K/2, D)`` occupancy per template row at ``θ_i = i·2π/K``,
+            ``i = 1..K/2`` (:func:`rotated_profiles` units; the paper's TLEMs: cells). The
+            profile at ``θ_i + π`` is this one reversed, so only half is stored.
+        col_counts: ``(V, K/2, D)`` the same per template column.
         ring: ``(V, D/2 + 1)`` normalised ring duty ratios (see :func:`normalise`).
-        rows: ``(V, K, D)`` normalised row profiles.
+        rows: ``(V, K, D)`` normalised row profiles at all ``K`` rotations (the second half
+            mirrored from the first when loaded).
         cols: ``(V, K, D)`` normalised column profiles.
     """
 
@@ -119,8 +124,8 @@ class ViewTemplates:
             row_counts=rows,
             col_counts=cols,
             ring=normalise(rc / np.maximum(per_ring, 1.0)),
-            rows=normalise(rows),
-            cols=normalise(cols),
+            rows=normalise(np.concatenate([rows, rows[..., ::-1]], axis=1)),
+            cols=normalise(np.concatenate([cols, cols[..., ::-1]], axis=1)),
         )
 
 
@@ -233,6 +238,7 @@ def _rotated_counts(
     cells: npt.NDArray[np.float64],
     size: int,
     rotations: int,
+    first: int,
     sign: float,
     sub: int,
     rows: npt.NDArray[np.int64],
@@ -242,7 +248,7 @@ def _rotated_counts(
     m = sub * sub
     dcol = np.empty(m)
     drow = np.empty(m)
-    for i in range(rotations):
+    for i in range(first):
         a = sign * 2.0 * math.pi * (i + 1) / rotations
         ca, sa = math.cos(a), math.sin(a)
         for u in range(sub):  # the turned sample offsets inside a cell
@@ -264,7 +270,10 @@ def _rotated_counts(
 
 
 def rotated_profiles(
-    raster: npt.NDArray[np.bool_], rotations: int, sign: float = 1.0
+    raster: npt.NDArray[np.bool_],
+    rotations: int,
+    sign: float = 1.0,
+    first: int | None = None,
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
     """Row and column occupancy of a centred raster turned by ``sign·θ_i`` (``i = 1..K``).
 
@@ -273,16 +282,25 @@ def rotated_profiles(
     (samples leaving the template are dropped) [G]: the row/column projections of the turned
     LEM without re-rasterising it ``K`` times.
 
+    Args:
+        raster: ``(D, D)`` centred occupancy.
+        rotations: ``K``.
+        sign: ``+1`` turns counter-clockwise, ``-1`` clockwise.
+        first: Compute only ``θ_1..θ_first`` (default all ``K``).
+
     Returns:
-        ``(rows (K, D), cols (K, D))`` in units of ``1/SUBCELLS²`` cell.
+        ``(rows (first, D), cols (first, D))`` in units of ``1/SUBCELLS²`` cell.
     """
     size = raster.shape[0]
     r, c = np.nonzero(raster)
     half = size / 2.0
     cells = np.column_stack([c - half + 0.5, r - half + 0.5]).astype(np.float64)
-    rows = np.zeros((rotations, size), dtype=np.int64)
-    cols = np.zeros((rotations, size), dtype=np.int64)
-    _rotated_counts(np.ascontiguousarray(cells), size, rotations, float(sign), SUBCELLS, rows, cols)
+    n = rotations if first is None else min(first, rotations)
+    rows = np.zeros((n, size), dtype=np.int64)
+    cols = np.zeros((n, size), dtype=np.int64)
+    _rotated_counts(
+        np.ascontiguousarray(cells), size, rotations, n, float(sign), SUBCELLS, rows, cols
+    )
     return rows, cols
 
 
@@ -300,7 +318,7 @@ def view_templates(
         options: The LEM options (template, circle model, sweep model, ``K``).
 
     Returns:
-        ``(ring (V, D/2+1), rows (V, K, D), cols (V, K, D))`` counts.
+        ``(ring (V, D/2+1), rows (V, K/2, D), cols (V, K/2, D))`` counts.
     """
     from smartloc_lem.clem import ClemOptions, build_clem
     from smartloc_lem.rpt import ring_index
@@ -323,7 +341,7 @@ def view_templates(
         raster, _centre = centred_raster(feats, options.template, start)
         keep = (ring_of >= 0) & raster.ravel()
         rings.append(np.bincount(ring_of[keep], minlength=size // 2 + 1).astype(np.uint16))
-        r, c = rotated_profiles(raster, options.rotations)
+        r, c = rotated_profiles(raster, options.rotations, first=options.rotations // 2)
         rows.append(r.astype(np.uint16))
         cols.append(c.astype(np.uint16))
     return np.stack(rings), np.stack(rows), np.stack(cols)

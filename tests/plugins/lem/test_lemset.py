@@ -58,6 +58,7 @@ def test_viewpoint_templates_of_one_room() -> None:
     assert len(views) == 26 and np.all(views.owner == 0)
     assert np.all((views.points > 0.2) & (views.points < [3.7, 2.7]))
     assert np.count_nonzero(views.points[:, 1] < 0.3) == 2
+    assert views.row_counts.shape == (26, 36, 128)  # K/2 stored, the rest mirrored
     assert views.rows.shape == (26, 72, 128) and views.ring.shape == (26, 65)
     norms = np.linalg.norm(views.rows, axis=-1)
     assert norms == pytest.approx(np.ones_like(norms), abs=1e-4)
@@ -144,9 +145,9 @@ def test_damaged_view_arrays_are_refused(tmp_path: Path) -> None:
     with pytest.raises(LemSetFileError, match="shapes disagree"):
         load_lemset(bad)
     old = tmp_path / "old.npz"
-    meta = str(data["meta"]).replace('"version": 2', '"version": 1')
+    meta = str(data["meta"]).replace('"version": 3', '"version": 2')
     np.savez(old, **{**data, "meta": np.array(meta)})
-    with pytest.raises(LemSetFileError, match=r"version 1, expected 2.*rebuild"):
+    with pytest.raises(LemSetFileError, match=r"version 2, expected 3.*rebuild"):
         load_lemset(old)
 
 

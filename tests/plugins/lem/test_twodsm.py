@@ -68,3 +68,35 @@ def _rotate(caps: np.ndarray, angle: float) -> np.ndarray:
         out[:, xi] = c * caps[:, xi] - s * caps[:, yi]
         out[:, yi] = s * caps[:, xi] + c * caps[:, yi]
     return out
+
+
+def test_half_stored_rotations_equal_the_full_rasterised_ones() -> None:
+    """The set stores K/2 rotations and mirrors the rest (θ + π = reversed profile):
+    ``two_dsm_normalised`` on them gives what :func:`two_dsm` gives on all K independently
+    re-rasterised TLEM rotations."""
+    from smartloc_lem.lemset import LemOptions, MapGeometry, build_lemset
+    from smartloc_lem.twodsm import two_dsm_normalised
+
+    room = np.array([[0.0, 0.0], [5.0, 0.0], [5.0, 3.0], [2.0, 3.0], [2.0, 4.5], [0.0, 4.5]])
+    segs = np.column_stack([room, np.roll(room, -1, axis=0)])
+    segs = segs[[0, 1, 2, 4, 5]]  # an opening in the wall (5,3)-(2,3)
+    geo = MapGeometry("ell", segs, (("E1", room),))
+    ls = build_lemset(geo, LemOptions(tlem_source="walls"), np.random.default_rng(0))
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        cur = rng.random((128, 128)) < 0.02
+        rows, cols = profiles(cur)
+        full = two_dsm(rows, cols, ls.rows, ls.cols)
+        half = two_dsm_normalised(rows, cols, ls.views.rows, ls.views.cols)
+        assert half.rho_rows == pytest.approx(full.rho_rows, abs=1e-4)
+        assert half.rho_cols == pytest.approx(full.rho_cols, abs=1e-4)
+        assert half.p2d == pytest.approx(full.p2d, abs=1e-4)
+
+
+def test_rotations_must_be_even() -> None:
+    from pydantic import ValidationError
+
+    from smartloc_lem.lemset import LemOptions
+
+    with pytest.raises(ValidationError, match="even"):
+        LemOptions(rotations=71)
