@@ -18,11 +18,10 @@ precomputes its rotated TLEMs), stored as counts and, in memory, as zero-mean un
 so that Eq. (3) against all views and rotations is one ``(V·K, D)·(D,)`` product. Turning a
 centred LEM by ``θ + π`` reverses its row and column profiles (the template's cell centres
 are symmetric about ``P_b``), so the file and the build hold only ``θ_1..θ_{K/2}`` and the
-other half is mirrored when the set is loaded [R, exact]. A view's
-rotated profiles are the projections of its turned occupied cells
-(:func:`rotated_profiles`) [G] rather than ``K`` re-rasterisations. (Turning the *current*
-LEM by ``−θ_i`` instead would store ``K`` times less, but measured 4–5 points lower top-1 on
-office_floor, docs/lem.md.)
+other half is mirrored when the set is loaded [R, exact]. A view's rotated profiles are the
+projections of its turned occupied cells (:func:`rotated_profiles`) [G] rather than ``K``
+re-rasterisations. (Turning the *current* LEM by ``−θ_i`` instead would store ``K`` times
+less, but measured 1–5 points lower top-1 on office_floor, docs/lem.md.)
 
 For the paper's own TLEMs (``tlem_source`` ``walls`` or ``visible``) the same arrays hold one
 view per subdivision: its TLEM.
