@@ -27,7 +27,9 @@ Every check is an error (a net with any of them is refused). The rules, in plain
   least ``n`` tokens there (input or read arc), it can never fire: refused;
 - an output arc that puts more tokens into a place than its capacity (net of what the
   transition takes) makes the transition dead: refused;
-- property names are unique.
+- property names are unique;
+- token counts, capacities, arc weights and priorities are at most 2^31 - 1 in size (the
+  engine counts in 64-bit integers).
 """
 
 from __future__ import annotations
@@ -271,6 +273,41 @@ def _check_places(net: Net) -> list[Diagnostic]:
     return out
 
 
+#: Largest token count, capacity, arc weight or |priority| a net may hold: the engine and the
+#: analyses count in 64-bit integers, and sums of a few such numbers must not overflow.
+MAX_COUNT = 2**31 - 1
+
+
+def _too_large(what: str, value: int, path: tuple[str | int, ...], element: str) -> Diagnostic:
+    return Diagnostic(
+        f"{what} {value} is more than smartloc can count (at most {MAX_COUNT:,})",
+        path=path,
+        element=element,
+        hint=f"use a number of at most {MAX_COUNT} (2^31 - 1)",
+    )
+
+
+def _check_sizes(net: Net) -> list[Diagnostic]:
+    out: list[Diagnostic] = []
+    for i, place in enumerate(net.places):
+        if place.tokens > MAX_COUNT:
+            path: tuple[str | int, ...] = ("places", i, "tokens")
+            out.append(_too_large("initial tokens", place.tokens, path, place.id))
+        if place.capacity is not None and place.capacity > MAX_COUNT:
+            path = ("places", i, "capacity")
+            out.append(_too_large("capacity", place.capacity, path, place.id))
+    for i, tr in enumerate(net.transitions):
+        if abs(tr.priority) > MAX_COUNT:
+            path = ("transitions", i, "priority")
+            out.append(_too_large("priority (magnitude)", abs(tr.priority), path, tr.id))
+        for kind, arc_place, weight in tr.arcs():
+            if weight > MAX_COUNT:
+                path = ("transitions", i, kind, arc_place)
+                what = f"{kind} arc weight for {arc_place!r}"
+                out.append(_too_large(what, weight, path, tr.id))
+    return out
+
+
 def _check_properties(net: Net) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     counts = Counter(p.name for p in net.properties)
@@ -312,6 +349,7 @@ def check_net(net: Net, *, closure_checks: bool = True) -> list[Diagnostic]:
     """
     return [
         *_check_ids(net),
+        *_check_sizes(net),
         *_check_places(net),
         *_check_arcs(net, closure_checks=closure_checks),
         *_check_properties(net),
