@@ -67,6 +67,11 @@ def _write_inputs(root: Path) -> None:
         '<place id="p1"><name><text>&x;</text></name></place></page></net></pnml>\n',
         encoding="utf-8",
     )
+    (root / "huge.yaml").write_text(
+        "format: 1\nname: huge\nplaces:\n  - {id: P1, tokens: 99999999999999999999999}\n"
+        "transitions:\n  - {id: t1, in: [P1], out: [P1], event: E}\n",
+        encoding="utf-8",
+    )
     good = "".join(_FLASER.format(t=i) for i in range(3))
     (root / "carmen_bad.log").write_text(good + "FLASER 3 1.0 2.0\n" + good, encoding="utf-8")
     (root / "cmu_bad.log").write_text(
@@ -120,6 +125,11 @@ CASES = [
         "net-check-unknown-place", "net check {d}/unknownplace.yaml", "unknownplace.yaml:", "P99"
     ),
     _case("net-convert-doctype", "net convert {d}/doctype.pnml {d}/x.yaml", "doctype.pnml:2"),
+    # was broken: a token count beyond 64 bits passed net check, then every command that
+    # compiles the net (run, analyze, verify) gave an OverflowError traceback.
+    _case("net-run-huge-tokens", "net run {d}/huge.yaml --events E", "huge.yaml:4:14", "count"),
+    _case("analyze-huge-tokens", "analyze -q {d}/huge.yaml", "places[0].tokens"),
+    _case("net-check-huge-tokens", "net check {d}/huge.yaml", "more than smartloc can count"),
     _case("net-run-unknown-event", "net run " + str(NET) + " --events Foo", "Foo"),
     # was broken: a click usage error (a folder given for FILE) was text even with --format json.
     _case("net-convert-folder", "net convert {d}/adir {d}/x.pnml", "adir", "directory"),
