@@ -187,6 +187,18 @@ class LazyGroup(click.Group):
                 raise
             report_usage_error(exc)
             ctx.exit(EXIT_USER_ERROR)
+        except MemoryError as exc:
+            # Sizes come from the user (a resolution of 1e-6 m, millions of samples): say what
+            # could not be allocated instead of a traceback.
+            detail = str(exc) or "an allocation failed"
+            report_user_error(
+                UserError(
+                    f"not enough memory: {detail} (hint: the options or the input ask for more"
+                    " than this machine has; use a coarser --resolution or smaller counts)"
+                ),
+                as_json=_json_asked(ctx),
+            )
+            ctx.exit(EXIT_USER_ERROR)
         except OSError as exc:
             # A file the user named could not be read or written (a missing folder on an output
             # path, no permission, a full disk): a located user error, never a traceback.
