@@ -201,6 +201,13 @@ CASES = [
     _case("map-build-negative-max-scans", "map build {d}/carmen_bad.log --max-scans -1", "-1"),
     _case("replay-missing-log", "replay {d}/absent.log", "absent.log", "file not found"),
     # --- maps
+    # was broken: a resolution asking for petabytes was a MemoryError traceback.
+    _case(
+        "world-map-tiny-resolution",
+        "world map corridor -o {d}/m.yaml --resolution 1e-7",
+        "not enough memory",
+        "--resolution",
+    ),
     _case("map-info-tab", "map info {d}/tab.yaml", "tab.yaml:17:1"),
     _case("map-info-wrong-type", "map info {d}/wrongtype.yaml", "wrongtype.yaml"),
     _case("schema-output-folder", "schema -o {d}/adir", "adir", "directory"),
