@@ -272,17 +272,35 @@ class MonteCarloLocalizer:
         # the next cycle must not count in the estimate, v(s) or a regime switch.
         if self.mode == "global" or self._augmented:
             self._posterior = (self.particles.copy(), self.weights.copy())
-        doubted = self._doubted()
+        doubted = self._doubted(z, angles, max_range, offset, returned)
         self._figures["doubted"] = float(doubted)
         if doubted or ess < o.resample_threshold * len(self.particles):
             self._resample(doubted)
 
-    def _doubted(self) -> bool:
-        """Global mode: the belief converged on a pose the reliability test refuses."""
+    def _doubted(
+        self,
+        z: FloatArray,
+        angles: FloatArray,
+        max_range: float,
+        offset: FloatArray,
+        returned: npt.NDArray[np.bool_],
+    ) -> bool:
+        """Global mode: the belief is one the reliability test refuses (see ``doubt_at``)."""
         o = self.options
         if self.mode != "global" or o.doubt_injection == 0.0:
             return False
-        if self._figures["reliability"] >= o.doubt_reliability:
+        if o.doubt_at == "estimate":
+            reliability = self._figures["reliability"]
+        else:
+            best = self.particles[int(np.argmax(self.weights))]
+            zh = self.raycaster.ranges(compose(best, offset)[None, :], angles, max_range)[0]
+            zh = np.asarray(zh, dtype=np.float64)
+            reliability = (
+                agreement_ratio(z[returned], zh[returned], max_range, o.reliability_tolerance)
+                if returned.any()
+                else 0.0
+            )
+        if reliability >= o.doubt_reliability:
             return False
         cov = self.covariance()
         return float(cov[0, 0] + cov[1, 1]) < o.doubt_spread_m2

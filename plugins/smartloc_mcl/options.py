@@ -133,6 +133,12 @@ class MclOptions(BaseModel):
         description="Reliability (fraction of beams agreeing) below which a converged global "
         "belief is doubted; set it to the monitors' reliability_min [G].",
     )
+    doubt_at: Literal["estimate", "best"] = Field(
+        "estimate",
+        description="Where doubt measures the reliability: at the published estimate (the "
+        "monitors' figure), or at the maximum-weight sample, so a belief whose best hypothesis "
+        "already fits is left to converge even while its mean lies between modes [G].",
+    )
     doubt_spread_m2: float = Field(
         3.0,
         gt=0,

@@ -146,3 +146,27 @@ def test_scored_injection_needs_the_likelihood_field():
             MclOptions(sensor_model="risf", injection_candidates=5),
             SetupContext(rng=np.random.default_rng(0), world_map=_room()),
         )
+
+
+@pytest.mark.parametrize(("doubt_at", "want"), [("estimate", 1.0), ("best", 0.0)])
+def test_doubt_at_the_best_sample_spares_a_belief_whose_best_mode_fits(doubt_at, want):
+    grid = _room()
+    opts = _field(
+        global_samples=600,
+        doubt_injection=0.5,
+        doubt_reliability=0.6,
+        doubt_spread_m2=1000.0,
+        doubt_at=doubt_at,
+        global_tempering=1e-4,  # both modes keep about half the mass after the update
+    )
+    mcl = MonteCarloLocalizer(opts, SetupContext(rng=np.random.default_rng(13), world_map=grid))
+    rng = np.random.default_rng(14)
+    right = TRUTH + rng.normal(0.0, 1.0, (300, 3)) * [0.03, 0.03, 0.01]
+    wrong = np.asarray(WRONG) + rng.normal(0.0, 1.0, (300, 3)) * [0.03, 0.03, 0.01]
+    mcl.particles = np.vstack([right, wrong])
+    mcl.weights = np.full(600, 1.0 / 600)
+    mcl.update(_scan(grid, TRUTH, np.random.default_rng(15)), grid)
+    est = mcl.estimate()
+    # the mean lies between the two modes: the published estimate fits nothing
+    assert est.figures["reliability"] < 0.6
+    assert est.figures["doubted"] == want
