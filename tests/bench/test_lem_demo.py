@@ -110,3 +110,25 @@ def test_tiny_run_gives_pure_json_with_both_variants(tmp_path: Path) -> None:
     assert doc["results"]["lemset_build_seconds"] > 0
     bar = doc["results"]["bar"]
     assert bar["seeds"] == 1 and result.exit_code == (0 if bar["ok"] else 1)
+
+
+def test_both_variants_run_identically_until_a_seeding(prebuilt: tuple[Any, Path]) -> None:
+    """Only the seeding differs: with no seeding (seed 16: MCL's LocSucc at cycle 6 comes
+    first) the two runs publish the same poses from the same truth, cycle by cycle."""
+    from smartloc.demo import run_demo
+
+    registry = build_registry()
+    lem = prepare_demo(prebuilt[0], seed=16, registry=registry)
+    glob = prepare_demo(
+        without_lem_stage(bundled_config_path("office_floor"), registry),
+        seed=16,
+        sim_seed=lem.sim_seed,
+        registry=registry,
+    )
+    lem.cycles = glob.cycles = 15
+    a, b = run_demo(lem), run_demo(glob)
+    assert a.story.lem is not None and a.story.lem.seeded is None
+    assert a.story.start.first_locsucc == b.story.start.first_locsucc is not None
+    for x, y in zip(a.records, b.records, strict=True):
+        assert x["pose"] == y["pose"] and x["pose_source"] == y["pose_source"]
+        assert x["inputs"]["truth"] == y["inputs"]["truth"]
