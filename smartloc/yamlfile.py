@@ -29,10 +29,11 @@ This module imports only :mod:`smartloc.errors`, PyYAML and pydantic.
 from __future__ import annotations
 
 import difflib
+import math
 import re
 import types
 import typing
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, TypeVar
@@ -721,6 +722,18 @@ def validate_located(
     The document's deferred duplicate keys are reported with the other problems, all sorted
     by position.
     """
+    not_finite = [
+        doc.located(
+            Diagnostic(
+                f"{value} is not a finite number",
+                path=path,
+                hint="write a finite number (smartloc files refuse .nan and .inf)",
+            )
+        )
+        for path, value in _non_finite_floats(doc.data, ())
+    ]
+    if not_finite:
+        raise error_cls(sort_diagnostics([*doc.duplicates, *not_finite]))
     try:
         instance = model_cls.model_validate(doc.data, context=context)
     except ValidationError as exc:
@@ -732,6 +745,18 @@ def validate_located(
     if found:
         raise error_cls(sort_diagnostics(found))
     return instance
+
+
+def _non_finite_floats(data: Any, path: KeyPath) -> Iterator[tuple[KeyPath, float]]:
+    """Every NaN or infinite float in a loaded document, with its key path."""
+    if isinstance(data, float) and not math.isfinite(data):
+        yield path, data
+    elif isinstance(data, dict):
+        for key, value in data.items():
+            yield from _non_finite_floats(value, (*path, key))
+    elif isinstance(data, list):
+        for index, value in enumerate(data):
+            yield from _non_finite_floats(value, (*path, index))
 
 
 def sort_diagnostics(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
