@@ -83,6 +83,11 @@ def _write_inputs(root: Path) -> None:
     (root / "nan.tum").write_text(tum + "5 0.5 nan 0 0 0 0 1\n", encoding="utf-8")
     (root / "inf.relations").write_text("0 1 0 0 0 0 0 inf\n", encoding="utf-8")
     (root / "text.jsonl").write_text("this is not a run record\n", encoding="utf-8")
+    corridor = (REPO / "smartloc" / "sim" / "worlds" / "corridor.yaml").read_text(encoding="utf-8")
+    (root / "nan_world.yaml").write_text(
+        corridor.replace("grid_resolution_m: 0.05", "grid_resolution_m: .nan", 1), encoding="utf-8"
+    )
+    (root / "inf_options.yaml").write_text("laser: {max_range_m: .inf}\n", encoding="utf-8")
 
 
 @dataclass(frozen=True)
@@ -178,6 +183,10 @@ CASES = [
     _case("world-check-empty", "world check {d}/empty.yaml", "empty.yaml:1:1"),
     _case("sim-options-duplicate", "sim corridor --options {d}/dup.yaml --out {d}/s", "dup.yaml"),
     _case("sim-options-missing", "sim corridor --options {d}/absent.yaml", "absent.yaml"),
+    # was broken: a .nan in a world file was a ValueError traceback (cannot convert NaN).
+    _case("world-check-nan", "world check {d}/nan_world.yaml", "nan_world.yaml:8:20", "finite"),
+    _case("sim-nan-world", "sim {d}/nan_world.yaml --out {d}/s", "grid_resolution_m"),
+    _case("sim-options-inf", "sim corridor --options {d}/inf_options.yaml", "inf_options.yaml:1"),
     _case("sim-bad-crowd", "sim corridor --crowd x --out {d}/s", "--crowd", "T:D:K"),
     _case("sim-unknown-world", "sim nosuchworld --out {d}/s", "nosuchworld", "bundled worlds"),
     # --- replay options (checked before any log is read)
