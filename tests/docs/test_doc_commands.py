@@ -184,6 +184,23 @@ def test_the_command_and_its_options_exist(command: DocCommand) -> None:
             )
 
 
+_REPO_PATH = re.compile(r"^(nets|configs|docs|tests|\.\./shared)/[\w./*-]+$")
+
+
+@pytest.mark.parametrize("command", COMMANDS, ids=[c.id for c in COMMANDS])
+def test_the_repository_paths_a_command_names_exist(command: DocCommand) -> None:
+    """``nets/...``, ``configs/...``, ``docs/...``, ``tests/...`` and ``../shared/...`` exist."""
+    for word in _words(command.text):
+        for token in re.split(r"[=,]", word):
+            if not _REPO_PATH.match(token) or re.search(r"[A-Z]{3,}", token):
+                continue  # not a repository path, or a placeholder (docs/images/world_WORLD.png)
+            if token.startswith("../shared/") and not SHARED_DATA.is_dir():
+                continue
+            path = REPO.parent / token[3:] if token.startswith("../") else REPO / token
+            found = glob.glob(str(path)) if "*" in token else path.exists()
+            assert found, f"{command.id}: `{command.text}` names {token}, which does not exist"
+
+
 # ------------------------------------------------------------------------------------- run
 
 #: Fenced commands not run, each with why (the static check still covers them). Keys are
