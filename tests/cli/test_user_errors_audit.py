@@ -373,11 +373,12 @@ def test_a_trajectory_read_from_a_pipe_loses_nothing(tmp_path: Path, compress: b
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs POSIX FIFOs")
 def test_a_laser_log_from_a_pipe_is_refused_not_cut(tmp_path: Path) -> None:
     """Was broken: format detection read the pipe's start, so the log lost its first scans."""
-    log = "".join(_FLASER.format(t=i) for i in range(2000)).encode()
+    log = "".join(_FLASER.format(t=i) for i in range(100)).encode()  # fits a pipe buffer
     feeder = _fifo_feeding(tmp_path / "pipe", log)
     result = CliRunner().invoke(main, ["log", "info", str(tmp_path / "pipe")])
-    os.close(os.open(tmp_path / "pipe", os.O_RDONLY | os.O_NONBLOCK))  # release the feeder
+    reader = os.open(tmp_path / "pipe", os.O_RDONLY | os.O_NONBLOCK)  # lets the feeder finish
     feeder.join(timeout=5)
+    os.close(reader)
     assert result.exit_code == 2
     assert "cannot be read from a pipe" in result.stderr
     assert "save it to a file first" in result.stderr
