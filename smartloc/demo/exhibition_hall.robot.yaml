@@ -31,6 +31,7 @@ localizers:
       doubt_injection: 0.5           # while the global belief fails the monitors' reliability
       doubt_reliability: 0.6         # test (reliability_min below), redraw half the samples
       doubt_spread_m2: 1000.0        # at every update, however spread the belief (sensor resetting)
+      doubt_at: best                 # judged at the best sample, not the mean of several modes
       injection_candidates: 5        # each injected sample: the best-fitting of 5 uniform draws
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
