@@ -125,14 +125,16 @@ def _vote(
     ys: FloatArray,
     cos_t: FloatArray,
     sin_t: FloatArray,
-    inv_step: float,
+    step: float,
     half: int,
     out: npt.NDArray[np.int64],
 ) -> None:  # pragma: no cover - compiled by numba
+    # divide by the step (not multiply by its inverse): rho = 0.35, step 0.1 must fall in bin 3
+    # as rint(0.35 / 0.1) says, not in bin 4 as rint(0.35 * 10.000000000000002) would
     for i in range(xs.shape[0]):
         x, y = xs[i], ys[i]
         for t in range(cos_t.shape[0]):
-            r = int(np.rint((x * cos_t[t] + y * sin_t[t]) * inv_step)) + half
+            r = int(np.rint((x * cos_t[t] + y * sin_t[t]) / step)) + half
             out[t, r] += 1
 
 
@@ -154,7 +156,7 @@ def accumulate(points: FloatArray, options: HoughOptions) -> HoughAccumulator:
         np.ascontiguousarray(points[:, 1]),
         np.cos(thetas),
         np.sin(thetas),
-        1.0 / options.rho_step_m,
+        options.rho_step_m,
         (len(rhos) - 1) // 2,
         votes,
     )

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from smartloc.io.records import LaserScan
@@ -20,6 +20,7 @@ points = st.lists(
 
 @settings(max_examples=60, deadline=None)
 @given(pts=points, step=st.sampled_from([0.05, 0.1, 0.25]))
+@example(pts=[(0.0, 0.35)], step=0.1)  # a tie that x * (1 / step) rounded into the next bin
 def test_accumulator_equals_a_plain_loop(pts: list[tuple[float, float]], step: float) -> None:
     arr = np.asarray(pts, dtype=np.float64)
     opts = HoughOptions(rho_step_m=step)
