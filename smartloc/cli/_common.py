@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import functools
 import importlib
 import json
+import math
 import sys
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import click
 from rich.console import Console
@@ -54,11 +56,21 @@ def _remember_format(ctx: click.Context, _param: click.Parameter, value: str) ->
 
 
 def format_option(func: F) -> F:
-    """Add ``--format text|json`` (stored as ``fmt``).
+    """Add ``--format text|json`` (stored as ``fmt``), and refuse non-finite numbers.
 
     The choice is also kept in the context's ``meta``, so a user error raised anywhere in the
-    command is reported as JSON when JSON was asked for.
+    command is reported as JSON when JSON was asked for. Every command has this option, so it
+    also checks, before the command runs, that no float option is ``nan`` or ``inf`` (click's
+    ranges let ``nan`` through: every comparison with it is false).
     """
+
+    @functools.wraps(func)
+    def checked(*args: Any, **kwargs: Any) -> Any:
+        ctx = click.get_current_context(silent=True)
+        if ctx is not None:  # called as a plain function (no click context): nothing to check
+            _refuse_non_finite(ctx)
+        return func(*args, **kwargs)
+
     return click.option(
         "--format",
         "fmt",
@@ -67,7 +79,17 @@ def format_option(func: F) -> F:
         show_default=True,
         callback=_remember_format,
         help="Output for people (text) or machines (json).",
-    )(func)
+    )(cast(F, checked))
+
+
+def _refuse_non_finite(ctx: click.Context) -> None:
+    for param in ctx.command.params:
+        value = ctx.params.get(param.name or "")
+        for item in value if isinstance(value, tuple | list) else (value,):
+            if isinstance(item, float) and not math.isfinite(item):
+                raise click.BadParameter(
+                    f"must be a finite number, got {item}", ctx=ctx, param=param
+                )
 
 
 def emit_json(data: Any) -> None:
