@@ -206,6 +206,12 @@ CASES = [
         "replay-pose-nan", "replay {d}/carmen_bad.log --initial-pose nan,0,0", "finite", "nan,0,0"
     ),
     _case("replay-pose-inf", "replay {d}/carmen_bad.log --initial-pose 1,2,inf", "finite"),
+    # was broken: click's ranges let nan through (nan < 0 is false); sim then failed writing
+    # its summary (ValueError traceback), analyze took inf as a time budget.
+    _case("sim-nan-laser-rate", "sim corridor --laser-rate nan --out {d}/s", "--laser-rate", "nan"),
+    _case("analyze-inf-budget", "analyze " + str(NET) + " --time-budget inf", "finite"),
+    _case("eval-ate-nan-tolerance", "eval ate {d}/ok.tum {d}/ok.tum --tolerance nan", "finite"),
+    _case("world-render-nan-time", "world render corridor -o {d}/w.png --at nan", "--at"),
     _case("replay-negative-max-scans", "replay {d}/carmen_bad.log --max-scans -1", "--max-scans"),
     _case("map-build-negative-max-scans", "map build {d}/carmen_bad.log --max-scans -1", "-1"),
     _case("replay-missing-log", "replay {d}/absent.log", "absent.log", "file not found"),
