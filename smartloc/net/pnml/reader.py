@@ -163,7 +163,7 @@ class _Reader:
             self.error(
                 nets[1],
                 f"the file holds {len(nets)} nets ({', '.join(ids)}); smartloc reads one",
-                "pick one with net_id=..., or split the file",
+                "pick one with `--net-id ID` (Python: `net_id=...`), or split the file",
             )
             raise self.fail()
         return nets[0]
