@@ -126,6 +126,8 @@ def build(
     from smartloc.maps.image_map import render_grid, write_image
     from smartloc.maps.ros_map import write_ros_map
 
+    if out_dir.exists() and not out_dir.is_dir():
+        raise OutputFileError(f"{out_dir} is a file; --out names the folder to write into")
     existing = [name for name in _OUTPUTS if (out_dir / name).exists()]
     if existing and not force:
         raise OutputFileError(
