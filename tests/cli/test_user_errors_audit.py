@@ -213,6 +213,8 @@ CASES = [
     _case("eval-ate-nan-tolerance", "eval ate {d}/ok.tum {d}/ok.tum --tolerance nan", "finite"),
     _case("world-render-nan-time", "world render corridor -o {d}/w.png --at nan", "--at"),
     _case("replay-negative-max-scans", "replay {d}/carmen_bad.log --max-scans -1", "--max-scans"),
+    # was broken: "ok.tum: File exists" (the OS error of making a folder over a file).
+    _case("map-build-out-is-a-file", "map build {d}/carmen_bad.log --out {d}/ok.tum", "is a file"),
     _case("map-build-negative-max-scans", "map build {d}/carmen_bad.log --max-scans -1", "-1"),
     _case("replay-missing-log", "replay {d}/absent.log", "absent.log", "file not found"),
     # --- maps
