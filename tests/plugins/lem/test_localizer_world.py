@@ -30,13 +30,24 @@ def test_exactly_one_of_lemset_and_world() -> None:
     assert LemLocalizerOptions(world="office_floor").lemset is None
 
 
-def test_world_option_builds_the_same_lemset_as_lem_build(office_lemset: Any) -> None:
+def test_world_option_builds_the_lemset_as_lem_build_does(
+    office_lemset: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``world:`` goes through the builder of ``smartloc lem build`` with ``build_seed``."""
+    import smartloc.bench.lem as bench_lem
+
+    calls: list[tuple[str, int]] = []
+
+    def builder(world: Any, seed: int = 0, options: Any = None) -> Any:
+        calls.append((world.name, seed))
+        assert options is None  # the default LemOptions, as `lem build` without options
+        return office_lemset
+
+    monkeypatch.setattr(bench_lem, "lemset_for_world", builder)
     ctx = SetupContext(rng=np.random.default_rng(0))
-    loc = create_localizer(LemLocalizerOptions(world="office_floor"), ctx)
-    assert loc.lemset.ids == office_lemset.ids
-    assert len(loc.lemset) == 26
-    for a, b in zip(loc.lemset.polygons, office_lemset.polygons, strict=True):
-        np.testing.assert_array_equal(a, b)
+    loc = create_localizer(LemLocalizerOptions(world="office_floor", build_seed=4), ctx)
+    assert calls == [("office_floor", 4)]
+    assert loc.lemset is office_lemset and len(loc.lemset) == 26
 
 
 def test_world_without_subdivisions_is_refused_with_a_hint(tmp_path: Path) -> None:
