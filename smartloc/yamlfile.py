@@ -616,6 +616,14 @@ def _plain_message(
                 + (", ".join(allowed))
             )
         return f"unknown key {key!r}", hint, True
+    loc = err.get("loc", ())
+    if kind == "missing" and loc and isinstance(loc[-1], int) and isinstance(value, list):
+        # A fixed-length list with too few items ([x, y] for x, y, yaw): not a missing key.
+        return (
+            f"expected at least {loc[-1] + 1} items, got {len(value)}",
+            _field_hint(model_cls, path),
+            False,
+        )
     if kind == "missing":
         key = path[-1] if path else "?"
         parent = _model_at(model_cls, path[:-1])
@@ -641,6 +649,11 @@ def _plain_message(
             close = difflib.get_close_matches(value, allowed, n=1, cutoff=0.6)
             hint = f"did you mean {close[0]!r}?" if close else ""
         return f"expected {expected}, got {got}", hint, False
+    if kind in ("too_long", "too_short") and "actual_length" in ctx:
+        bound = ctx.get("max_length" if kind == "too_long" else "min_length")
+        side = "most" if kind == "too_long" else "least"
+        message = f"expected at {side} {bound} items, got {ctx['actual_length']}"
+        return message, _field_hint(model_cls, path), False
     if kind == "string_too_short":
         return "must not be empty", "write at least one character", False
     if kind == "string_too_long":
@@ -662,6 +675,17 @@ def _plain_message(
         message = message[len("Value error, ") :]
     msg, hint, _ = _split_hint(message)
     return msg, hint, False
+
+
+def _field_hint(model_cls: type[BaseModel], path: KeyPath) -> str:
+    """The description of the field at ``path`` (its units, its items), or ``""``."""
+    parent = _model_at(model_cls, path[:-1]) if path else None
+    if parent is None:
+        return ""
+    for name, info in parent.model_fields.items():
+        if path[-1] in (name, info.alias) and info.description:
+            return str(info.description).rstrip(".")
+    return ""
 
 
 def _split_hint(text: str) -> tuple[str, str, bool]:
