@@ -88,6 +88,9 @@ def _write_inputs(root: Path) -> None:
         corridor.replace("grid_resolution_m: 0.05", "grid_resolution_m: .nan", 1), encoding="utf-8"
     )
     (root / "inf_options.yaml").write_text("laser: {max_range_m: .inf}\n", encoding="utf-8")
+    ros = "image: map.pgm\nresolution: 0.05\norigin: {o}\noccupied_thresh: 0.65\nfree_thresh: 0.2\n"
+    (root / "short_origin.yaml").write_text(ros.format(o="[0, 0]"), encoding="utf-8")
+    (root / "long_origin.yaml").write_text(ros.format(o="[0, 0, 0, 1]"), encoding="utf-8")
 
 
 @dataclass(frozen=True)
@@ -225,6 +228,15 @@ CASES = [
         "not enough memory",
         "--resolution",
     ),
+    # was broken: "origin: [0, 0]" said "required key 'origin' is missing"; [0, 0, 0, 1]
+    # gave pydantic's raw "Tuple should have at most 3 items after validation".
+    _case(
+        "map-info-short-origin",
+        "map info {d}/short_origin.yaml",
+        "short_origin.yaml:3:9",
+        "expected at least 3 items, got 2",
+    ),
+    _case("map-info-long-origin", "map info {d}/long_origin.yaml", "at most 3 items, got 4"),
     _case("map-info-tab", "map info {d}/tab.yaml", "tab.yaml:17:1"),
     _case("map-info-wrong-type", "map info {d}/wrongtype.yaml", "wrongtype.yaml"),
     _case("schema-output-folder", "schema -o {d}/adir", "adir", "directory"),
