@@ -7,11 +7,14 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smartloc.demo import (
     DEFAULT_WORLD,
     DEMO_WORLDS,
     DemoRun,
+    DemoScenario,
     LemContext,
     apply_scenario,
     bundled_config_path,
@@ -208,3 +211,55 @@ def test_docs_explain_every_office_option_the_hall_does_not_share(repo_root: Pat
         if not any(f"`{plugin}.{key}`" in r for r in rows)
     ]
     assert not missing, f"docs/demo.md's office section does not explain {missing}"
+
+
+_EVENTS = ("LocSucc", "NotLocSucc", "SubdivisionLocated")
+
+
+@st.composite
+def _runs(draw: st.DrawFn) -> tuple[list[dict[str, Any]], tuple[tuple[int, str], ...]]:
+    n = draw(st.integers(1, 30))
+    records = []
+    for cycle in range(n):
+        events = tuple(e for e in _EVENTS if draw(st.booleans()))
+        source = draw(st.sampled_from(("none", "odometry", "localizer")))
+        x = draw(st.floats(0.5, 7.5))
+        best = draw(st.sampled_from((None, 0, 1)))
+        records.append(_record(cycle, events, source, [x, 2.0, 0.0], best=best))
+    seedings = tuple(
+        (c, draw(st.sampled_from(("A", "B"))))
+        for c in sorted(draw(st.sets(st.integers(0, n - 1), max_size=2)))
+    )
+    return records, seedings
+
+
+@settings(max_examples=150, deadline=None)
+@given(_runs())
+def test_the_lem_chapter_reads_what_the_records_say(
+    run: tuple[list[dict[str, Any]], tuple[tuple[int, str], ...]],
+) -> None:
+    records, seedings = run
+    scenario = DemoScenario(format=1, duration_s=1.0)
+    context = LemContext((("A", SQUARE_A), ("B", SQUARE_B)), seedings)
+    lem = tell_story(records, scenario, context).lem
+    assert lem is not None
+    located = [r["cycle"] for r in records if "SubdivisionLocated" in r["events"]]
+    assert lem.located == (located[0] if located else None)
+    assert (lem.located_right is None) == (lem.located is None)
+    assert lem.seedings == len(seedings)
+    assert lem.seeded == (seedings[0][0] if seedings else None)
+    assert (lem.seeded_right is None) == (lem.seeded is None)
+    if lem.seeded is not None:
+        assert lem.seeded_truth == "B"  # every truth here is (6, 2), inside B
+        assert lem.seeded_right == (lem.seeded_region == "B")
+        after = lem.locsucc_after_seeding
+        assert after is None or (after > lem.seeded and "LocSucc" in records[after]["events"])
+    else:
+        assert lem.locsucc_after_seeding is None and lem.right_absolute_after_seeding is None
+    locsucc = [r["cycle"] for r in records if "LocSucc" in r["events"]]
+    first = locsucc[0] if locsucc else len(records)
+    wrong = sum(
+        r["pose_source"] == "localizer" and abs(r["pose"][0] - 6.0) > 0.5 for r in records[:first]
+    )
+    assert lem.first_locsucc == (locsucc[0] if locsucc else None)
+    assert lem.wrong_absolute_before_locsucc == wrong

@@ -59,9 +59,9 @@ def test_world_without_subdivisions_is_refused_with_a_hint(tmp_path: Path) -> No
 def _steps(loc: LemLocalizer, seconds: float, monkeypatch: pytest.MonkeyPatch) -> list[float]:
     """Feed a still robot with a sonar ring at 10 Hz; the times at which the filter matched."""
     import smartloc_lem.localizer as module
+    from smartloc_lem.match import match as real
 
     stepped: list[float] = []
-    real = module.match
 
     def counting(*args: Any, **kwargs: Any) -> Any:
         stepped.append(round(t, 3))
