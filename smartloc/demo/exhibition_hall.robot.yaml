@@ -41,7 +41,7 @@ monitors:
       v_threshold_mm2: 3.0e6         # 3 m²: the hall is small (the paper's 3e7 is 30 m²)
       reliability_min: 0.6
       corruption_mode: front         # people stand in front of the walls: count short beams
-      corruption_max: 0.45           # skip the update as soon as the crowd corrupts it
+      corruption_max: 0.55           # a crowd drives it to 0.6-1; a kidnapping less often
       raycast_method: edt            # no lookup table to build at start-up
 behaviours:
   - plugin: motion
