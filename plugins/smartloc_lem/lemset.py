@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import json
 import math
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -588,6 +589,8 @@ def load_lemset(path: str | Path) -> LemSet:
         LemSetFileError: The file is missing, not an ``.npz``, of another version or damaged.
     """
     p = Path(path)
+    if p.is_dir():
+        raise _fail(p, "a folder, not a LEM set file")
     if not p.is_file():
         raise _fail(p, "no such file")
     try:
@@ -596,8 +599,8 @@ def load_lemset(path: str | Path) -> LemSet:
             if missing:
                 raise _fail(p, f"missing arrays {', '.join(missing)}")
             data = {k: z[k] for k in _KEYS}
-    except (OSError, ValueError) as exc:
-        raise _fail(p, f"cannot read it as .npz: {exc}") from exc
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:  # EOFError: empty file
+        raise _fail(p, f"cannot read it as .npz: {exc or type(exc).__name__}") from exc
     try:
         meta = json.loads(str(data["meta"]))
         if meta.get("format") != "smartloc-lemset":

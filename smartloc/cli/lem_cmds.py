@@ -193,8 +193,9 @@ def _draw(lemset: Any, output: Path, template: str | None) -> None:
               help="Image to write (.png, .svg or .pdf).")  # fmt: skip
 @click.option("--template", "template", default=None, metavar="ID",
               help="Also show this subdivision's TLEM in the background template.")  # fmt: skip
+@click.option("--overwrite", is_flag=True, help="Replace the image if it exists.")
 @format_option
-def render(lemset_path: Path, out: Path, template: str | None, fmt: str) -> None:
+def render(lemset_path: Path, out: Path, template: str | None, overwrite: bool, fmt: str) -> None:
     """Draw a LEM set like the paper's Fig. 2: every subdivision's circles and connections.
 
     \b
@@ -207,6 +208,10 @@ def render(lemset_path: Path, out: Path, template: str | None, fmt: str) -> None
 
     if out.suffix.lower() not in (".png", ".svg", ".pdf"):
         raise OutputFileError(f"{out}: write a .png, .svg or .pdf image")
+    if out.exists() and not overwrite:
+        raise OutputFileError(
+            f"{out} exists; nothing was written (hint: choose another --out, or pass --overwrite)"
+        )
     lemset = load_lemset(lemset_path)
     if template is not None and template not in lemset.ids:
         raise UnknownNameError(

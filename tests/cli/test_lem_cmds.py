@@ -31,6 +31,11 @@ def test_build_then_render(tmp_path: Path) -> None:
     res = _run("lem", "render", str(out), "--out", str(png), "--template", "E19")
     assert res.exit_code == 0, res.output
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    before = png.read_bytes()
+    res = _run("lem", "render", str(out), "--out", str(png))
+    assert res.exit_code == 2 and "--overwrite" in res.output
+    assert png.read_bytes() == before
+    assert _run("lem", "render", str(out), "--out", str(png), "--overwrite").exit_code == 0
 
 
 def test_build_never_overwrites_silently(tmp_path: Path) -> None:
@@ -60,6 +65,12 @@ def test_bad_inputs_exit_2_without_traceback(tmp_path: Path) -> None:
     res = _run("lem", "render", str(bad), "--out", str(tmp_path / "b.png"))
     assert res.exit_code == 2
     assert "smartloc lem build" in res.output
+    empty = tmp_path / "empty.npz"
+    empty.write_bytes(b"")
+    for given, says in ((empty, "cannot read it as .npz"), (tmp_path, "a folder")):
+        res = _run("lem", "render", str(given), "--out", str(tmp_path / "e.png"))
+        assert res.exit_code == 2, res.output
+        assert says in res.output and "Traceback" not in res.output
 
 
 def test_render_unknown_subdivision(tmp_path: Path) -> None:
