@@ -16,7 +16,8 @@ walks round it on a circle at a safe distance (and waits only when a wall leaves
 Walkers give way to each other: a person on a route whose next step would come within both
 radii (+5 cm) of another walker walks round that person instead (passing on a fixed side when
 they meet head on) and, after two seconds of waiting, squeezes past so a narrow route never
-blocks for ever. People gathering in a crowd do not give way.
+blocks for ever. The people of a crowd (gathering, standing round the robot, or walking back
+after it) neither give way nor block the others, so a crowd always disperses.
 
 Randomness: person ``i`` draws from its own generator spawned from the people's
 :class:`numpy.random.SeedSequence`, so adding people never changes the draws (size, speed,
@@ -250,7 +251,7 @@ class Crowd:
             target = proposals[i]
             if target is None:
                 continue  # nothing to do, or no room to pass the robot: wait
-            if conflicts[i] and p.state in (PersonState.ROUTE, PersonState.RETURNING):
+            if conflicts[i] and p.state == PersonState.ROUTE:
                 passing = self._give_way(p, target, dt, conflicts[i])
                 if passing is None and p.waited < 2.0:
                     p.waited += dt  # wait for the other to pass
@@ -275,7 +276,11 @@ class Crowd:
         rows = []
         for p, q in zip(self.people, proposals, strict=True):
             tx, ty = (p.x, p.y) if q is None else q
-            blocks = p.state not in (PersonState.TO_CROWD, PersonState.AT_CROWD)
+            # a crowd's people (gathering, standing, dispersing) neither block nor give way:
+            # twelve people released at once from a 0.75 m ring are closer to each other than
+            # two radii, and giving way among themselves pushed them onto the robot and held
+            # them there for good
+            blocks = p.state == PersonState.ROUTE
             rows.append((p.x, p.y, tx, ty, p.radius, 1.0 if blocks else 0.0))
         hit = np.zeros((n, n), dtype=np.bool_)
         _conflict_kernel(np.array(rows, dtype=np.float64), hit)

@@ -120,3 +120,35 @@ def test_any_seed_and_head_count_keeps_people_out_of_walls_and_off_the_robot(
     d = people.discs()
     assert np.all(hall.clearance(d[:, :2]) >= d[:, 2] - 1e-6)
     assert np.all(np.hypot(d[:, 0] - robot[0], d[:, 1] - robot[1]) - d[:, 2] >= 0.3)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_dense_crowd_disperses_after_its_time(seed: int) -> None:
+    """The demo's crowd: twelve people on a 0.75 m ring, closer to each other than two radii.
+
+    When they were released they gave way to each other, were pushed onto the robot and stayed
+    there for good (the demo's seed 1 kept its crowd until the kidnapping carried the robot off).
+    """
+    from smartloc.demo.run import bundled_scenario_path
+    from smartloc.demo.scenario import apply_scenario, load_scenario
+
+    hall = apply_scenario(load_world("exhibition_hall"), load_scenario(bundled_scenario_path()))
+    planner = GridPlanner.from_grid(rasterize_world(hall, 0.1), 0.3)
+    people = crowd((hall, planner), 30, seed=seed)
+    robot = (3.25, 16.34)  # where the demo's robot stood when the crowd gathered
+    dt = 0.1
+    t = 0.0
+    while t < 39.9:  # gathered at 12 s, released at 40 s
+        people.step(t, dt, robot)
+        t += dt
+    ring = [p for p in people.people if p.state == PersonState.AT_CROWD]
+    assert len(ring) >= 6  # a real crowd stood round the robot
+    while t < 55.0:
+        people.step(t, dt, robot)
+        t += dt
+    d = people.discs()
+    gap = np.hypot(d[:, 0] - robot[0], d[:, 1] - robot[1]) - d[:, 2]
+    assert gap.min() >= 0.3  # nobody walked into the robot while leaving
+    assert all(p.state in (PersonState.ROUTE, PersonState.RETURNING) for p in people.people)
+    # 15 s after the release at most two people (passers-by) are within 1.3 m
+    assert int(np.count_nonzero(np.hypot(d[:, 0] - robot[0], d[:, 1] - robot[1]) < 1.3)) <= 2
