@@ -130,8 +130,10 @@ class CrowdChapter:
         move_back: First cycle that said "Please move back." (any message) while it stands.
         update_skipped: First cycle whose sensor update was skipped while it stands.
         odometry_pose: First cycle publishing the odometry pose while it stands.
-        normal_again: First cycle from the crowd's end on whose update ran.
-        absolute_again: First right absolute pose from ``normal_again`` on.
+        normal_again: First cycle from the crowd's end on whose update ran, before the next
+            scripted event (``None``: none before it).
+        absolute_again: First right absolute pose from ``normal_again`` on, before the next
+            scripted event.
         absolute_during: Absolute poses published while the crowd stood.
         wrong_absolute_during: Of those, the ones off by more than the tolerance.
         max_error_during: Largest error of any published pose while the crowd stood, metres.
@@ -306,11 +308,13 @@ class Story:
 
 
 def _crowd_chapter(
-    records: Sequence[Record], t0: float, t1: float, tolerance: float
+    records: Sequence[Record], t0: float, t1: float, tolerance: float, until: float = math.inf
 ) -> CrowdChapter:
     after = [r for r in records if float(r["time"]) >= t0 - 1e-9]
     during = [r for r in after if float(r["time"]) <= t1 + 1e-9]
-    ended = [r for r in after if float(r["time"]) >= t1 - 1e-9]
+    # "normal again" counts only before the next scripted event (a kidnapping that carries
+    # the robot away from the crowd must not pass for the crowd having left)
+    ended = [r for r in after if t1 - 1e-9 <= float(r["time"]) < until - 1e-9]
     normal = _first(ended, lambda r: bool(r.get("updated")))
     absolute_during = [r for r in during if _absolute(r)]
     errors = [e for e in (pose_error(r) for r in during) if e is not None]
@@ -459,9 +463,9 @@ def _checks(story: Story, scenario: DemoScenario) -> tuple[Check, ...]:
         out.append(
             Check(
                 f"{name}.normal_again",
-                c.normal_again is not None,
+                c.normal_again is not None and c.absolute_again is not None,
                 f"update running again at cycle {c.normal_again}, absolute again at"
-                f" {c.absolute_again}",
+                f" {c.absolute_again} (both before the next scripted event)",
             )
         )
     for i, k in enumerate(story.kidnaps):
@@ -500,8 +504,16 @@ def tell_story(
         first_absolute=_first(records, _absolute),
         first_right_absolute=_first(records, lambda r: _right(r, tol)),
     )
+    events = sorted([k.time_s for k in scenario.kidnaps] + [c.time_s for c in scenario.crowds])
+
+    def next_event(after: float) -> float:
+        return next((t for t in events if t > after + 1e-9), math.inf)
+
     crowds = tuple(
-        _crowd_chapter(records, c.time_s, c.time_s + c.duration_s, tol) for c in scenario.crowds
+        _crowd_chapter(
+            records, c.time_s, c.time_s + c.duration_s, tol, next_event(c.time_s + c.duration_s)
+        )
+        for c in scenario.crowds
     )
     times = sorted(k.time_s for k in scenario.kidnaps)
     kidnaps = tuple(

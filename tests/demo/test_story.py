@@ -123,3 +123,22 @@ def test_a_run_that_never_localizes() -> None:
     assert story.kidnaps[0].recovered is None and story.kidnaps[0].cycles_to_recover is None
     assert story.median_absolute_error_m is None
     assert not story.ok
+
+
+def test_a_crowd_that_only_leaves_with_the_kidnapping_fails_normal_again() -> None:
+    """The update restarts only once the robot is carried off at cycle 30: that is no recovery."""
+    run = _paper_like_run()
+    stuck = ("NotLocSucc", "Obstacles")
+    for c in range(21, 30):
+        run[c] = _record(c, events=stuck, source="odometry", updated=False)
+    story = tell_story(run, SCENARIO)
+    (crowd,) = story.crowds
+    assert crowd.normal_again is None and crowd.absolute_again is None
+    check = next(c for c in story.checks if c.name == "crowd[0].normal_again")
+    assert not check.ok and not story.ok
+    # updates running again before the kidnapping, but no right absolute pose before it
+    for c in range(24, 30):
+        run[c] = _record(c, events=("NotLocSucc", "NotObstacles"), source="odometry")
+    story = tell_story(run, SCENARIO)
+    assert story.crowds[0].normal_again == 24 and story.crowds[0].absolute_again is None
+    assert not next(c for c in story.checks if c.name == "crowd[0].normal_again").ok
