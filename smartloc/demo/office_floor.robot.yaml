@@ -5,7 +5,8 @@
 # located subdivision; the first LocSucc hands over to ordinary smart localization.
 # `smartloc bench lem-demo` runs this config against itself without the LEM stage (net
 # smart_localization, no lem localizer, monitor or seed behaviour), so only the seeding differs.
-# The MCL and monitor options are the exhibition hall's [G].
+# The MCL options are the exhibition hall's [G], its sensor resetting included; the monitors'
+# v_threshold_mm2 and corruption_max are the office floor's own (docs/demo.md).
 format: 1
 name: demo_office_floor
 description: Closed-loop LEM-seeded smart localization on the simulated office floor
@@ -28,6 +29,11 @@ localizers:
       estimate: mean
       alpha_slow: 0.01
       alpha_fast: 0.3
+      doubt_injection: 0.5           # while the global belief fails the monitors' reliability
+      doubt_reliability: 0.6         # test (reliability_min below), redraw half the samples
+      doubt_spread_m2: 1000.0        # at every update, however spread the belief (sensor resetting)
+      doubt_at: best                 # judged at the best sample, not the mean of several modes
+      injection_candidates: 5        # each injected sample: the best-fitting of 5 uniform draws
   - plugin: dead_reckoning
   - plugin: lem
     options:
@@ -55,4 +61,4 @@ behaviours:
     options: {speak: false}
   - plugin: samples
   - plugin: seed
-seed: 3                              # `smartloc demo --world office_floor` (docs/demo.md)
+seed: 34                             # `smartloc demo --world office_floor` (docs/demo.md)
