@@ -32,6 +32,7 @@ import numpy as np
 from smartloc.errors import InputFileError
 from smartloc.io.records import LaserScan, OdometryReading
 from smartloc.io.robot_log import RobotLog
+from smartloc.io.tum import Trajectory
 from smartloc.se2 import Pose2D, compose
 
 __all__ = [
@@ -131,25 +132,6 @@ def _chain(statics: dict[str, tuple[str, Pose2D]], base: str, frame: str) -> Pos
     return None
 
 
-def _interpolate(times: np.ndarray, poses: np.ndarray, t: float) -> Pose2D | None:
-    if len(times) == 0 or t < times[0] or t > times[-1]:
-        return None
-    i = int(np.searchsorted(times, t, side="right"))
-    if i >= len(times):
-        return Pose2D.from_array(poses[-1])
-    j = i - 1
-    span = times[i] - times[j]
-    f = 0.0 if span <= 0 else (t - times[j]) / span
-    a, b = poses[j], poses[i]
-    dth = math.atan2(math.sin(b[2] - a[2]), math.cos(b[2] - a[2]))
-    theta = a[2] + f * dth
-    return Pose2D(
-        float(a[0] + f * (b[0] - a[0])),
-        float(a[1] + f * (b[1] - a[1])),
-        math.atan2(math.sin(theta), math.cos(theta)),
-    )
-
-
 def read_rosbag(
     path: str | Path,
     *,
@@ -215,8 +197,7 @@ def read_rosbag(
             or (c.msgtype == TF_TYPE and c.topic in ("/tf", "/tf_static"))
         ]
         statics: dict[str, tuple[str, Pose2D]] = {}
-        odo_times: list[float] = []
-        odo_poses: list[Pose2D] = []
+        tf_odometry: list[OdometryReading] = []
         raw_scans: list[tuple[float, Any, str]] = []
         for conn, _, raw in reader.messages(connections=wanted):
             msg: Any = reader.deserialize(raw, conn.msgtype)
@@ -240,8 +221,9 @@ def read_rosbag(
                     if conn.topic == "/tf_static":
                         statics[child] = (parent, _planar(tf.transform))
                     elif odom_t is None and parent == odom_frame and child == base_frame:
-                        odo_times.append(_stamp(tf.header))
-                        odo_poses.append(_planar(tf.transform))
+                        tf_odometry.append(
+                            OdometryReading(timestamp=_stamp(tf.header), pose=_planar(tf.transform))
+                        )
                     elif child not in statics and parent != odom_frame:
                         statics[child] = (parent, _planar(tf.transform))
     except InputFileError:
@@ -255,17 +237,24 @@ def read_rosbag(
     finally:
         reader.close()
 
-    if odom_t is None and odo_times:
-        order = np.argsort(np.asarray(odo_times), kind="stable")
-        for k in order:
-            log.odometry.append(OdometryReading(timestamp=odo_times[k], pose=odo_poses[k]))
-        log.message_counts["odometry_tf"] = len(odo_times)
+    if odom_t is None and tf_odometry:
+        log.odometry.extend(tf_odometry)
+        log.message_counts["odometry_tf"] = len(tf_odometry)
     log.odometry.sort(key=lambda o: o.timestamp)
-    times = np.array([o.timestamp for o in log.odometry], dtype=np.float64)
-    poses = np.array([o.pose for o in log.odometry], dtype=np.float64).reshape(-1, 3)
+    raw_scans.sort(key=lambda s: s[0])
+    # each scan's odometry: interpolated where odometry brackets its stamp, else none
+    stamps = np.array([s[0] for s in raw_scans], dtype=np.float64)
+    scan_odometry: list[Pose2D | None] = [None] * len(raw_scans)
+    if log.odometry:
+        track = Trajectory(
+            np.array([o.timestamp for o in log.odometry], dtype=np.float64),
+            np.array([o.pose for o in log.odometry], dtype=np.float64).reshape(-1, 3),
+        )
+        at = track.interpolate(stamps)
+        inside = (stamps >= track.timestamps[0]) & (stamps <= track.timestamps[-1])
+        scan_odometry = [Pose2D.from_array(at[i]) if inside[i] else None for i in range(len(at))]
 
     offsets: dict[str, Pose2D | None] = {}
-    raw_scans.sort(key=lambda s: s[0])
     for number, (stamp, msg, frame) in enumerate(raw_scans, start=1):
         if frame not in offsets:
             offsets[frame] = _chain(statics, base_frame, frame)
@@ -273,9 +262,7 @@ def read_rosbag(
         ranges = np.asarray(msg.ranges, dtype=np.float64)
         max_range = float(msg.range_max)
         bad = ~np.isfinite(ranges) | (ranges < float(msg.range_min)) | (ranges > max_range)
-        log.issues.repair(
-            "range not finite or outside [range_min, range_max]", int(bad.sum()), number
-        )
+        log.issues.repair(_NO_RETURN, int(bad.sum()), number)
         ranges = np.where(bad, max_range, ranges)
         log.scans.append(
             LaserScan(
@@ -284,7 +271,7 @@ def read_rosbag(
                 angle_min=float(msg.angle_min),
                 angle_increment=float(msg.angle_increment),
                 max_range=max_range,
-                odometry=_interpolate(times, poses, stamp),
+                odometry=scan_odometry[number - 1],
                 laser_offset=offset if offset is not None else Pose2D(0.0, 0.0, 0.0),
             )
         )
