@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +13,7 @@ from smartloc.cli._common import EXIT_USER_ERROR, emit_json, format_option, out_
 from smartloc.errors import Diagnostic, NetFileError
 from smartloc.net.model import ARC_KINDS, Net
 
-__all__ = ["check", "net_summary", "property_formula_problems", "show"]
+__all__ = ["check", "expand_net_files", "net_summary", "property_formula_problems", "show"]
 
 _PLAIN_PT_HELP = (
     "Skip the closure check (immediate transitions that would fire forever), for plain P/T"
@@ -40,15 +41,7 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
     """
     from smartloc.net.io import NET_SUFFIXES, load_net
 
-    expanded: list[Path] = []
-    for given in files:
-        if given.is_dir():
-            inside = sorted(p for p in given.iterdir() if p.suffix.lower() in NET_SUFFIXES)
-            expanded.extend(p for p in inside if p.is_file())
-            if not any(p.is_file() for p in inside):
-                expanded.append(given)  # reported as "no net files in this folder"
-        else:
-            expanded.append(given)
+    expanded = expand_net_files(files)
     results: list[dict[str, Any]] = []
     console = out_console()
     for path in expanded:
@@ -98,6 +91,25 @@ def check(ctx: click.Context, files: tuple[Path, ...], plain_pt: bool, fmt: str)
         console.print(f"{len(expanded) - bad} of {len(expanded)} files valid", markup=False)
     if any(not r["valid"] for r in results):
         ctx.exit(EXIT_USER_ERROR)
+
+
+def expand_net_files(given: Iterable[Path]) -> list[Path]:
+    """The paths given, each folder replaced by the net files directly inside it.
+
+    A folder without net files (``*.yaml``, ``*.yml``, ``*.pnml``, ``*.xml``) is kept as it
+    is, so that the caller reports it ("no net files in this folder").
+    """
+    from smartloc.net.io import NET_SUFFIXES
+
+    expanded: list[Path] = []
+    for path in given:
+        if path.is_dir():
+            inside = sorted(p for p in path.iterdir() if p.suffix.lower() in NET_SUFFIXES)
+            files = [p for p in inside if p.is_file()]
+            expanded.extend(files if files else [path])
+        else:
+            expanded.append(path)
+    return expanded
 
 
 def _count(n: int, word: str) -> str:

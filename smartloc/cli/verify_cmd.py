@@ -20,8 +20,10 @@ from smartloc.cli._common import (
     out_console,
 )
 from smartloc.cli.junit import NetOutcome, property_explanation, write_junit
-from smartloc.errors import InputFileError, UserError
+from smartloc.cli.net_check import expand_net_files
+from smartloc.errors import InputFileError, NetFileError, UserError
 from smartloc.net.behaviour_graph import BehaviourOptions, cycles_from_patterns
+from smartloc.net.io import NET_SUFFIXES
 from smartloc.net.verify import NetReport, PropertyResult, VerifyOptions, verify_file
 from smartloc.resources import find_bundled_net
 
@@ -170,12 +172,14 @@ def verify(
     Each property of a net's `properties:` block is checked on its graph (behaviour: the
     stable markings with event-labelled cycles; plain: the P/T reachability graph); a property
     whose verdict is not the expected one is shown with a shortest counterexample from the
-    initial marking. See docs/verification.md for the formula language.
+    initial marking. A folder stands for the net files directly inside it (*.yaml, *.yml,
+    *.pnml, *.xml). See docs/verification.md for the formula language.
 
     \b
     Examples:
       smartloc verify nets/smart_localization.yaml
       smartloc verify nets/*.yaml --junit reports/verify.xml
+      smartloc verify nets
       smartloc verify nets/smart_localization.yaml -p "AG (P12 -> P9)"
       smartloc verify net.yaml --cycle "LocSucc|NotLocSucc,Obstacles|NotObstacles" --format json
     """
@@ -184,9 +188,14 @@ def verify(
     outcomes: list[NetOutcome] = []
     status_console = err_console()
     live = fmt == "text" and status_console.is_terminal
-    for name in nets:
-        path = _resolve(name)
+    for path in expand_net_files(_resolve(name) for name in nets):
         try:
+            if path.is_dir():
+                raise NetFileError.single(
+                    "no net files in this folder",
+                    file=str(path),
+                    hint="net files end in " + ", ".join(NET_SUFFIXES),
+                )
             with contextlib.ExitStack() as stack:
                 progress = None
                 if live:
