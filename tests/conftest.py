@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -30,3 +32,19 @@ def shared_data() -> Path:
 def repo_root() -> Path:
     """The checkout's root folder."""
     return REPO
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _session_cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """Point ``SMARTLOC_CACHE_DIR`` at a temporary folder for the whole session.
+
+    Caches (the LEM set cache) are then written only there and shared by all test modules
+    (and by the xdist workers of one run: cache writes are atomic), never in the user's cache.
+    """
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent
+    folder = base / "smartloc-cache"
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("SMARTLOC_CACHE_DIR", str(folder))
+        yield folder

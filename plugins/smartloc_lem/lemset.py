@@ -519,12 +519,27 @@ def _unpack(flat: FloatArray, offsets: npt.NDArray[np.int64]) -> list[FloatArray
     return [np.asarray(flat[offsets[i] : offsets[i + 1]]) for i in range(len(offsets) - 1)]
 
 
+def _savez(path: Path, **arrays: npt.ArrayLike) -> None:
+    """``numpy.savez_compressed`` with the fastest deflate level.
+
+    The same ``.npz`` (a zip of ``.npy`` files, read by ``numpy.load``), written with deflate
+    level 1 instead of zlib's default: office_floor's set is 15.1 MB instead of 14.2 MB and is
+    written in about a tenth of the time (0.6 s against 4.8 s, measured under load).
+    """
+    if path.suffix != ".npz":
+        path = path.with_name(path.name + ".npz")
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1) as zf:
+        for name, value in arrays.items():
+            with zf.open(f"{name}.npy", "w", force_zip64=True) as fh:
+                np.lib.format.write_array(fh, np.asanyarray(value), allow_pickle=False)
+
+
 def save_lemset(lemset: LemSet, path: str | Path) -> None:
     """Write a LEM set as a compressed ``.npz`` of plain arrays.
 
     Args:
         lemset: The set.
-        path: Output file (``.npz`` is added by numpy when missing).
+        path: Output file (``.npz`` is added when missing, as numpy does).
     """
     poly, poly_off = _pack(list(lemset.polygons), 2)
     discs, discs_off = _pack([f.discs for f in lemset.features], 3)
@@ -539,7 +554,7 @@ def save_lemset(lemset: LemSet, path: str | Path) -> None:
         "ids": list(lemset.ids),
         "options": lemset.options.model_dump(mode="json"),
     }
-    np.savez_compressed(
+    _savez(
         Path(path),
         meta=np.array(json.dumps(meta)),
         polygons=poly,

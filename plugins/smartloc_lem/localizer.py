@@ -28,7 +28,6 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from smartloc.errors import PluginError
 from smartloc.hookspecs import (
     CycleView,
     Estimate,
@@ -82,6 +81,22 @@ class LemLocalizerOptions(BaseModel):
     )
     build_seed: int = Field(
         0, ge=0, description="Seed of the LEM set built from 'world' (as 'lem build --seed')."
+    )
+    cache: bool = Field(
+        True,
+        description=(
+            "With 'world': keep the built LEM set in a file cache and reuse it at the next"
+            " start (keyed by the world's geometry, build_seed, the LEM options and the"
+            " builder's version; docs/lem.md); false builds it at every start."
+        ),
+    )
+    cache_dir: str | None = Field(
+        None,
+        description=(
+            "Folder of that cache (relative to the config file); default"
+            " $SMARTLOC_CACHE_DIR/lemsets, else ~/.cache/smartloc/lemsets"
+            " ($XDG_CACHE_HOME respected)."
+        ),
     )
     sensor: Literal["sonar", "laser", "both"] = Field(
         "sonar", description="Which readings build the CLEM [S sonar; laser optional]."
@@ -248,13 +263,20 @@ def _inside(poly: FloatArray, point: tuple[float, float]) -> bool:
     return bool(np.count_nonzero(crosses & (x < xi)) % 2 == 1)
 
 
-def world_lemset(world_name: str, build_seed: int = 0, base_dir: Path | None = None) -> LemSet:
+def world_lemset(
+    world_name: str,
+    build_seed: int = 0,
+    base_dir: Path | None = None,
+    cache_dir: Path | None = None,
+) -> LemSet:
     """The LEM set of a world's subdivisions, built as ``smartloc lem build`` builds it.
 
     Args:
         world_name: A bundled world name or a world file (relative to ``base_dir``).
         build_seed: The build's seed (``lem build --seed``).
         base_dir: Folder a relative world file resolves against (default: the current one).
+        cache_dir: Read the set from this LEM set cache when it is there, else build it and
+            store it there (:mod:`smartloc_lem.cache`); ``None`` always builds.
 
     Returns:
         The LEM set.
@@ -263,28 +285,16 @@ def world_lemset(world_name: str, build_seed: int = 0, base_dir: Path | None = N
         ConfigError: The world cannot be loaded.
         PluginError: The world has no subdivisions.
     """
-    from smartloc.bench.lem import lemset_for_world
-    from smartloc.sim.world import load_world
+    from smartloc_lem.cache import cached_world_lemset
 
-    name = world_name
-    candidate = Path(name)
-    if not candidate.is_absolute():
-        candidate = (base_dir if base_dir is not None else Path.cwd()) / candidate
-    world = load_world(candidate if candidate.is_file() else name)
-    if not world.cells:
-        raise PluginError(
-            f"lem: world {world.name!r} has no convex subdivisions; add a 'subdivisions:'"
-            " block to the world file (docs/simulator.md) or give a LEM set file as 'lemset'"
-        )
-    lemset: LemSet = lemset_for_world(world, build_seed)
-    return lemset
+    return cached_world_lemset(world_name, build_seed, base_dir, cache_dir).lemset
 
 
 def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> LemLocalizer:
     """Factory of the ``lem`` localizer.
 
-    Loads the LEM set file ``lemset`` (relative to the config's folder), or builds the LEM set
-    of ``world`` at start-up.
+    Loads the LEM set file ``lemset`` (relative to the config's folder), or the LEM set of
+    ``world``: from the LEM set cache (``cache``, ``cache_dir``), else built at start-up.
 
     Raises:
         LemSetFileError: The LEM set file is missing or damaged.
@@ -292,7 +302,10 @@ def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> Lem
         PluginError: The world has no subdivisions.
     """
     if options.world is not None:
-        lemset = world_lemset(options.world, options.build_seed, context.base_dir)
+        from smartloc_lem.cache import resolve_cache_dir
+
+        cache_dir = resolve_cache_dir(options.cache, options.cache_dir, context.base_dir)
+        lemset = world_lemset(options.world, options.build_seed, context.base_dir, cache_dir)
         return LemLocalizer(options, lemset)
     path = Path(str(options.lemset))
     if not path.is_absolute():

@@ -35,6 +35,7 @@ __all__ = [
     "plot_sweeps",
     "run_lem_bench",
     "trial_points",
+    "world_geometry",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -66,17 +67,27 @@ class Trial:
     readings: tuple[tuple[FloatArray, FloatArray], ...]
 
 
-def lemset_for_world(world: Any, seed: int = 0, options: Any = None) -> Any:
-    """Build the LEM set of a simulated world (its walls, obstacles and subdivisions)."""
-    from smartloc_lem.lemset import LemOptions, MapGeometry, build_lemset
+def world_geometry(world: Any) -> Any:
+    """The :class:`~smartloc_lem.lemset.MapGeometry` of a simulated world (what LEM reads)."""
+    from smartloc_lem.lemset import MapGeometry
 
-    geometry = MapGeometry(
+    return MapGeometry(
         name=world.name,
         segments=world.shapes.segments,
         cells=tuple((c.id, c.polygon) for c in world.cells),
         solids=world.solid_polygons,
         discs=world.shapes.discs,
     )
+
+
+def lemset_for_world(world: Any, seed: int = 0, options: Any = None) -> Any:
+    """Build the LEM set of a simulated world (its walls, obstacles and subdivisions).
+
+    This always builds; :func:`smartloc_lem.cache.cached_lemset` reuses a cached build.
+    """
+    from smartloc_lem.lemset import LemOptions, build_lemset
+
+    geometry = world_geometry(world)
     return build_lemset(geometry, options or LemOptions(), np.random.default_rng(seed))
 
 

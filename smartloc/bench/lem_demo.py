@@ -25,6 +25,7 @@ Wall-clock seconds are measured on whatever load the machine has (see the envelo
 from __future__ import annotations
 
 import copy
+import shutil
 import statistics
 import tempfile
 import time
@@ -128,10 +129,12 @@ def without_lem_stage(config: str | Path, registry: Any, net: str = "smart_local
 def with_prebuilt_lemset(config: str | Path, registry: Any, folder: Path) -> Any:
     """The robot config with every ``lem`` localizer's ``world`` LEM set built once, into a file.
 
-    A ``lem`` localizer with ``world:`` builds its LEM set at start-up (seconds with
-    per-viewpoint templates); a benchmark running the config many times builds it here once,
-    saves it in ``folder`` and points the localizer's ``lemset`` at the file, which is the
-    same LEM set (the same builder and seed).
+    A ``lem`` localizer with ``world:`` gets its LEM set at start-up (from the LEM set cache,
+    else built: seconds with per-viewpoint templates); a benchmark running the config many
+    times gets it here once, through the same cache (:mod:`smartloc_lem.cache`, with the
+    localizer's own ``cache``/``cache_dir``), puts a copy in ``folder`` and points the
+    localizer's ``lemset`` at the copy, which is the same LEM set (the same builder and seed).
+    With the cache warm nothing is built; a cache miss builds once and fills the cache.
 
     Args:
         config: A robot config file.
@@ -141,8 +144,11 @@ def with_prebuilt_lemset(config: str | Path, registry: Any, folder: Path) -> Any
     Returns:
         The resolved :class:`~smartloc.runtime.LoadedConfig`.
     """
+    from pydantic import ValidationError
+
+    from smartloc_lem.cache import cached_world_lemset, resolve_cache_dir
     from smartloc_lem.lemset import save_lemset
-    from smartloc_lem.localizer import world_lemset
+    from smartloc_lem.localizer import LemLocalizerOptions
 
     path = Path(config)
 
@@ -151,12 +157,21 @@ def with_prebuilt_lemset(config: str | Path, registry: Any, folder: Path) -> Any
             if not isinstance(part, dict) or part.get("plugin") not in LEM_LOCALIZERS:
                 continue
             options = dict(part.get("options") or {})
-            if "world" not in options:
+            try:
+                own = LemLocalizerOptions.model_validate(options)
+            except ValidationError:
+                continue  # left as it is: resolving the config reports it with its location
+            if own.world is None:
                 continue
-            world = str(options.pop("world"))
-            lemset = world_lemset(world, int(options.pop("build_seed", 0)), path.parent)
+            cache_dir = resolve_cache_dir(own.cache, own.cache_dir, path.parent)
+            got = cached_world_lemset(own.world, own.build_seed, path.parent, cache_dir)
             file = folder / f"lemset_{i}.npz"
-            save_lemset(lemset, file)
+            if got.path is not None:
+                shutil.copyfile(got.path, file)
+            else:
+                save_lemset(got.lemset, file)
+            options.pop("world")
+            options.pop("build_seed", None)
             options["lemset"] = str(file.resolve())
             part["options"] = options
         return "LEM sets prebuilt"
