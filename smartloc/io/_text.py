@@ -117,6 +117,14 @@ class LineIssues:
         }
 
 
+def _is_number(word: str) -> bool:
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True
+
+
 def read_number_rows(path: str | Path, columns: str, what: str) -> npt.NDArray[np.float64]:
     """Read a whitespace table of numbers, one row a line; ``#`` starts a comment.
 
@@ -141,10 +149,15 @@ def read_number_rows(path: str | Path, columns: str, what: str) -> npt.NDArray[n
         if not matches:
             continue
         if len(matches) != width:
+            first = matches[0].group()
+            hint = f"each line holds one {what}: '{columns}'"
+            if not _is_number(first):
+                hint += f"; this line starts with {first[:40]!r}, not a number"
             raise InputFileError.single(
                 f"expected {width} numbers '{columns}', found {len(matches)} fields",
                 file=str(path),
                 line=number,
+                hint=hint,
             )
         row: list[float] = []
         for name, match in zip(names, matches, strict=True):

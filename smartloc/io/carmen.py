@@ -280,9 +280,32 @@ def iter_carmen(
             issues.skip(exc.reason, number)
             continue
         if parsed is None:
-            issues.skip(f"unknown message {fields[0]}", number)
+            issues.skip(_unknown_reason(fields[0]), number)
             continue
         yield parsed
+
+
+_NUMBER_FIRST = "a line starting with a number, not a message type"
+
+
+def _unknown_reason(word: str) -> str:
+    """Why a line of an unknown message was skipped; one reason for every numeric first word."""
+    try:
+        float(word)
+    except ValueError:
+        return f"unknown message {word}"
+    return _NUMBER_FIRST
+
+
+def _skipped_summary(issues: LineIssues, most: int = 3) -> str:
+    """The skipped lines in a few words: the total and the ``most`` commonest reasons."""
+    total = issues.total_skipped
+    common = issues.skipped.most_common(most)
+    parts = [f"{reason} ({n}, first at line {issues.first_line[reason]})" for reason, n in common]
+    rest = len(issues.skipped) - len(common)
+    if rest:
+        parts.append(f"{rest} more reason{'s' if rest != 1 else ''}")
+    return f"{total} line{'s' if total != 1 else ''} skipped: " + "; ".join(parts)
 
 
 def read_carmen(path: str | Path, *, strict: bool = False) -> RobotLog:
@@ -312,11 +335,17 @@ def read_carmen(path: str | Path, *, strict: bool = False) -> RobotLog:
         elif isinstance(rec, TruePose):
             log.truth.append(rec)
     if not log.message_counts:
+        hint = "a CARMEN log has lines like 'FLASER 180 ...' or 'ODOM x y theta ...'"
+        if _NUMBER_FIRST in log.issues.skipped:
+            hint += (
+                "; lines of numbers only look like a trajectory (TUM 't x y z qx qy qz qw'),"
+                " not a laser log"
+            )
         raise InputFileError.single(
             "no CARMEN message found"
-            + (f" (skipped: {dict(log.issues.skipped)})" if log.issues.skipped else ""),
+            + (f" ({_skipped_summary(log.issues)})" if log.issues.skipped else ""),
             file=str(path),
-            hint="a CARMEN log has lines like 'FLASER 180 ...' or 'ODOM x y theta ...'",
+            hint=hint,
         )
     return log
 
