@@ -14,6 +14,8 @@ from smartloc.cli._common import emit_json, err_console, format_option, out_cons
 
 __all__ = ["run"]
 
+_SHOWN = 10  # messages said shown in the text summary; the JSON and the record have all
+
 
 @click.command("run")
 @click.argument("config", type=click.Path(path_type=Path, dir_okay=False))
@@ -63,11 +65,13 @@ def run(
     sources: Counter[str] = Counter()
     last: dict[str, Any] = {}
     faults: list[dict[str, Any]] = []
+    said: list[dict[str, Any]] = []
 
     def tally(record: Any) -> None:
         events.update(record.events)
         sources[record.pose_source] += 1
         faults.extend({"cycle": record.cycle, **f} for f in record.faults)
+        said.extend({"cycle": record.cycle, "text": text} for text in record.said)
         last["record"] = record
 
     try:
@@ -95,6 +99,7 @@ def run(
         "events": dict(events),
         "pose_sources": dict(sources),
         "faults": faults,
+        "said": said,
         "final_marking": result.marking,
         "final_pose": None if final is None else final.pose,
         "record": None if writer is None else str(writer.path),
@@ -113,6 +118,10 @@ def run(
     if final is not None and final.pose is not None:
         x, y, th = final.pose
         console.print(f"final pose: x={x:.3f} m, y={y:.3f} m, theta={th:.4f} rad")
+    for s in said[:_SHOWN]:
+        console.print(f"said at cycle {s['cycle']}: {s['text']}", markup=False, highlight=False)
+    if len(said) > _SHOWN:
+        console.print(f"... and {len(said) - _SHOWN} more messages said (see the run record)")
     for f in faults[:10]:
         console.print(
             f"[red]fault[/] cycle {f['cycle']}: {f['kind']} {f['part']} (plugin {f['plugin']})"
