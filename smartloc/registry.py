@@ -15,6 +15,7 @@ from __future__ import annotations
 import importlib.metadata as metadata
 import os
 import sys
+import traceback
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -231,13 +232,27 @@ def _load_entry_points(pm: pluggy.PluginManager, distributions: dict[str, tuple[
         try:
             plugin = ep.load()
         except Exception as exc:
+            uninstall = (
+                f"pip uninstall {dist.metadata['Name']}" if dist is not None else "remove it"
+            )
             raise PluginError(
                 f"plugin {ep.name!r} (entry point {ep.value!r} of distribution {where}) failed"
-                f" to import: {type(exc).__name__}: {exc}"
+                f" to import{_failed_at(exc)}: {type(exc).__name__}: {exc} (hint: every smartloc"
+                f" command loads every installed plugin; fix that module, or {uninstall})"
             ) from exc
         _register(pm, plugin, ep.name)
         if dist is not None:
             distributions[ep.name] = (str(dist.metadata["Name"]), str(dist.version))
+
+
+def _failed_at(exc: BaseException) -> str:
+    """Where an import failed, as `` at FILE:LINE`` (innermost file frame, or the syntax error)."""
+    if isinstance(exc, SyntaxError) and exc.filename:
+        return f" at {exc.filename}:{exc.lineno}"
+    frames = [f for f in traceback.extract_tb(exc.__traceback__) if not f.filename.startswith("<")]
+    if not frames:
+        return ""
+    return f" at {frames[-1].filename}:{frames[-1].lineno}"
 
 
 def _collect(pm: pluggy.PluginManager, hook_name: str, spec_type: type) -> dict[str, Provided[Any]]:
