@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -45,6 +46,9 @@ def lem() -> None:
               default=0.3, show_default=True,
               help="Viewpoint grid pitch for --source viewpoints, metres [G].")  # fmt: skip
 @click.option("--overwrite", is_flag=True, help="Replace an existing file.")
+@click.option("--no-cache", is_flag=True,
+              help="Build even when the LEM set cache holds the set, and do not cache it "
+                   "(the cache: docs/lem.md).")  # fmt: skip
 @format_option
 def build(
     world_name: str,
@@ -56,11 +60,13 @@ def build(
     source: str,
     spacing_m: float,
     overwrite: bool,
+    no_cache: bool,
     fmt: str,
 ) -> None:
     """Build the target LEM of every convex subdivision of a world and store them.
 
-    WORLD is a bundled world name or a world file.
+    WORLD is a bundled world name or a world file. The set is kept in the LEM set cache
+    (docs/lem.md); building the same set again copies it from there (--no-cache builds).
 
     \b
     Examples:
@@ -69,9 +75,10 @@ def build(
     """
     import numpy as np
 
-    from smartloc.bench.lem import lemset_for_world
+    from smartloc.bench.lem import lemset_for_world, world_geometry
     from smartloc.errors import ConfigError, Diagnostic, OutputFileError
     from smartloc.sim.world import load_world
+    from smartloc_lem.cache import cached_lemset, default_cache_dir
     from smartloc_lem.lemset import LemOptions, save_lemset
     from smartloc_lem.template import TemplateOptions
 
@@ -98,12 +105,22 @@ def build(
         tlem_source=source,
         viewpoint_spacing_m=spacing_m,
     )
-    lemset = lemset_for_world(world, seed, options)
+    got = cached_lemset(
+        world_geometry(world),
+        options,
+        seed,
+        None if no_cache else default_cache_dir(),
+        lambda: lemset_for_world(world, seed, options),
+    )
+    lemset = got.lemset
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(suffix=".npz", dir=out.parent)
     os.close(fd)
     try:
-        save_lemset(lemset, tmp)
+        if got.path is not None:  # the cache file is this set's file: copy its bytes
+            shutil.copyfile(got.path, tmp)
+        else:
+            save_lemset(lemset, tmp)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
@@ -120,6 +137,7 @@ def build(
         "source": source,
         "templates": len(lemset.views),
         "occupied_cells": [int(n) for n in np.count_nonzero(lemset.rasters, axis=(1, 2))],
+        "from_cache": got.loaded,
     }
     if fmt == "json":
         emit_json(info)
@@ -128,6 +146,7 @@ def build(
             f"wrote {out}: {len(lemset)} target LEMs of {world.name} "
             f"({size}×{size} template, {cell_m:g} m cells, {options.rotations} rotations; "
             f"{len(lemset.views)} matched templates, source {source})"
+            + (" from the LEM set cache" if got.loaded else "")
         )
 
 

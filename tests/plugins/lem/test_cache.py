@@ -354,3 +354,43 @@ def test_clear_cache_deletes_only_cache_files(tmp_path: Path) -> None:
     assert clear_cache(tmp_path) == 3
     assert [p.name for p in tmp_path.iterdir()] == [mine.name]
     assert clear_cache(tmp_path / "absent") == 0
+
+
+def test_lem_build_copies_a_cached_set_and_no_cache_builds(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``smartloc lem build`` reads the cache (the file is the cached file's bytes), fills it
+    on a miss, and with ``--no-cache`` builds without touching it."""
+    import json
+
+    from click.testing import CliRunner
+
+    import smartloc.bench.lem as bench_lem
+    from smartloc.cli import main
+
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path / "cache"))
+    (tmp_path / "two_rooms.yaml").write_text(ROOM_WORLD, encoding="utf-8")
+    real = bench_lem.lemset_for_world
+    builds: list[int] = []
+
+    def counting(world: Any, seed: int = 0, options: Any = None) -> Any:
+        builds.append(seed)
+        return real(world, seed, options)
+
+    monkeypatch.setattr(bench_lem, "lemset_for_world", counting)
+    world = str(tmp_path / "two_rooms.yaml")
+
+    def build(out: str, *extra: str) -> dict[str, Any]:
+        args = ["lem", "build", world, "--out", str(tmp_path / out), "--spacing", "0.8"]
+        res = CliRunner().invoke(main, [*args, "--seed", "5", *extra, "--format", "json"])
+        assert res.exit_code == 0, res.output
+        info: dict[str, Any] = json.loads(res.stdout)
+        return info
+
+    assert not build("a.npz")["from_cache"] and builds == [5]
+    assert build("b.npz")["from_cache"] and builds == [5]
+    (cached,) = (tmp_path / "cache" / "lemsets").iterdir()
+    assert (tmp_path / "b.npz").read_bytes() == cached.read_bytes()
+    assert not build("c.npz", "--no-cache")["from_cache"] and builds == [5, 5]
+    _assert_same_set(load_lemset(tmp_path / "c.npz"), load_lemset(tmp_path / "a.npz"))
+    assert list((tmp_path / "cache" / "lemsets").iterdir()) == [cached]
