@@ -11,7 +11,6 @@ from __future__ import annotations
 import base64
 import html
 import io
-import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -98,7 +97,8 @@ def _trajectory_plot(cycles: Sequence[Mapping[str, Any]], grid: OccupancyGrid | 
             ax.plot(est[sel, 0], est[sel, 1], ".", ms=3, color=colour, label=f"estimate ({name})")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.legend(loc="best", fontsize=8)
+    if ax.get_legend_handles_labels()[0]:  # a run without any pose has nothing to name
+        ax.legend(loc="best", fontsize=8)
     ax.set_title("Map, true and published trajectories")
     return _png(fig)
 
@@ -205,10 +205,23 @@ def _event_plot(cycles: Sequence[Mapping[str, Any]]) -> str:
     return _png(fig)
 
 
+def _cell(value: Any) -> str:
+    """A summary value for people: 4 significant digits, mappings as ``key value, ...``."""
+    if isinstance(value, bool) or value is None:
+        return "-" if value is None else str(value).lower()
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    if isinstance(value, Mapping):
+        return ", ".join(f"{k} {_cell(v)}" for k, v in value.items()) or "-"
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_cell(v) for v in value) + "]"
+    return str(value)
+
+
 def _table(summary: Mapping[str, Any]) -> str:
     rows = []
     for key, value in summary.items():
-        text = json.dumps(value) if isinstance(value, dict | list) else str(value)
+        text = _cell(value)
         rows.append(f"<tr><th>{html.escape(str(key))}</th><td>{html.escape(text)}</td></tr>")
     return "<table>" + "".join(rows) + "</table>"
 
