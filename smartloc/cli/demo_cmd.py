@@ -71,7 +71,7 @@ def _story_table(story: Any, records: tuple[dict[str, Any], ...]) -> Table:
         tag = f"crowd {i + 1}" if len(story.crowds) > 1 else "crowd"
         table.add_row(f"{tag} gathers", at(c.start_cycle))
         table.add_row("  Obstacles", at(c.obstacles))
-        table.add_row('  "Please move back."', at(c.move_back))
+        table.add_row(f'  "{c.said or "Please move back."}"', at(c.move_back))
         table.add_row("  update skipped", at(c.update_skipped))
         table.add_row("  odometry pose", at(c.odometry_pose))
         table.add_row(f"{tag} leaves", at(c.end_cycle))

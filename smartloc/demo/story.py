@@ -137,6 +137,8 @@ class CrowdChapter:
         absolute_during: Absolute poses published while the crowd stood.
         wrong_absolute_during: Of those, the ones off by more than the tolerance.
         max_error_during: Largest error of any published pose while the crowd stood, metres.
+        said: The first message said while it stood (the net's text, e.g. "Please move
+            back."), or ``None``.
     """
 
     start_cycle: int | None
@@ -150,6 +152,7 @@ class CrowdChapter:
     absolute_during: int
     wrong_absolute_during: int
     max_error_during: float | None
+    said: str | None = None
 
 
 @dataclass(frozen=True)
@@ -334,6 +337,7 @@ def _crowd_chapter(
         absolute_during=len(absolute_during),
         wrong_absolute_during=sum(not _right(r, tolerance) for r in absolute_during),
         max_error_during=round(max(errors), 4) if errors else None,
+        said=next((str(r["said"][0]) for r in during if r.get("said")), None),
     )
 
 
@@ -448,7 +452,8 @@ def _checks(story: Story, scenario: DemoScenario) -> tuple[Check, ...]:
             Check(
                 f"{name}.handled",
                 happened,
-                f"Obstacles at {c.obstacles}, 'Please move back.' at {c.move_back}, update"
+                f"Obstacles at {c.obstacles}, {c.said or 'Please move back.'!r} at {c.move_back},"
+                " update"
                 f" skipped at {c.update_skipped}, odometry pose at {c.odometry_pose}",
             )
         )
