@@ -1,7 +1,8 @@
 """Input sources: where the runtime's sensor frames come from.
 
 A source yields one :class:`Frame` per sensor cycle: the time, the robot's cumulative odometry
-pose, the laser scan and sonar ranges of that cycle and, when known, the true pose. The runtime
+pose, the laser scan of that cycle, every sonar reading since the previous frame (each with its
+own time, odometry and ring geometry) and, when known, the true pose. The runtime
 only ever sees this interface, so a recorded log, the simulator and a real robot adapter plug in
 without changes to the runtime:
 
@@ -29,10 +30,12 @@ import numpy as np
 import numpy.typing as npt
 
 from smartloc.errors import InputFileError
-from smartloc.io.records import LaserScan, OdometryReading, TruePose
+from smartloc.io.records import LaserScan, OdometryReading, SonarReading, TruePose, even_sonar_ring
 from smartloc.se2 import Pose2D
 
 __all__ = [
+    "FRAME_FORMAT",
+    "LEGACY_SONAR_MAX_RANGE_M",
     "ClosedLoopSource",
     "Frame",
     "InputSource",
@@ -45,10 +48,21 @@ __all__ = [
     "frames_from_records",
     "frames_in_memory",
     "read_frames_jsonl",
+    "sonar_to_json",
     "write_frames_jsonl",
 ]
 
 FloatArray = npt.NDArray[np.float64]
+
+#: Version of the JSON frame form written by :func:`frame_to_json`. Version 2 stores ``sonar``
+#: as a list of reading objects (time, odometry, ranges, max range, mounting poses); version 1
+#: stored the ranges of one ring as a list of numbers. Both are read (the shape tells them
+#: apart, so lines carry no version key).
+FRAME_FORMAT = 2
+
+#: The no-return range given to the sonar ranges of a version-1 frame, which did not store one:
+#: the seed's 5 m sonar [S] (what the simulator wrote those files with).
+LEGACY_SONAR_MAX_RANGE_M = 5.0
 
 #: The motion modes a behaviour can ask a closed-loop source for.
 MotionMode = Literal["random", "planned", "stop"]
@@ -64,16 +78,37 @@ class Frame:
             runtime derives the motion of each cycle as the relative pose between consecutive
             frames' odometry.
         scan: The planar laser scan of this cycle, or ``None`` when the laser gave none.
-        sonar: ``(S,)`` sonar ranges in metres (e.g. a 16-sonar ring), or ``None``.
+        sonar: Every sonar ring reading taken since the previous frame, oldest first, each with
+            its own time, odometry pose and ring geometry (empty when the sonars gave none).
+            A 24 Hz ring seen through 10 Hz laser frames gives two or three per frame.
         truth: The true (or reference) pose in the map frame, when the source knows it; never
             used by localizers or monitors, only recorded for evaluation.
+
+    Raises:
+        TypeError: ``sonar`` is not a sequence of :class:`~smartloc.io.records.SonarReading`
+            (for example a bare array of ranges, the form before frame format 2).
     """
 
     time: float
     odometry: Pose2D
     scan: LaserScan | None = None
-    sonar: FloatArray | None = None
+    sonar: tuple[SonarReading, ...] = ()
     truth: Pose2D | None = None
+
+    def __post_init__(self) -> None:
+        """Keep ``sonar`` a tuple of readings; refuse bare ranges with the way to wrap them."""
+        readings: object = self.sonar
+        if isinstance(readings, list):
+            readings = tuple(readings)
+        if not isinstance(readings, tuple) or not all(
+            isinstance(r, SonarReading) for r in readings
+        ):
+            raise TypeError(
+                "Frame.sonar is a tuple of smartloc.io.records.SonarReading (time, ranges, "
+                "mounting poses, max range, odometry), not bare ranges; wrap a ring's ranges "
+                "as SonarReading(time, ranges, even_sonar_ring(len(ranges)), max_range, odometry)"
+            )
+        object.__setattr__(self, "sonar", readings)
 
 
 @dataclass(frozen=True)
@@ -152,15 +187,36 @@ def _finite_or_none(values: FloatArray) -> list[float | None]:
     return [float(v) if math.isfinite(v) else None for v in values.tolist()]
 
 
+def sonar_to_json(reading: SonarReading) -> dict[str, Any]:
+    """Encode one sonar reading as a JSON-ready mapping (non-finite ranges become ``null``).
+
+    Args:
+        reading: The reading.
+
+    Returns:
+        ``{"time", "odometry": [x, y, theta] | null, "ranges": [...], "max_range",
+        "mounts": [[x, y, theta], ...]}`` (metres, radians; one mount per range).
+    """
+    return {
+        "time": reading.timestamp,
+        "odometry": _pose_json(reading.odometry),
+        "ranges": _finite_or_none(reading.ranges),
+        "max_range": reading.max_range,
+        "mounts": [[float(v) for v in row] for row in reading.mounts.tolist()],
+    }
+
+
 def frame_to_json(frame: Frame) -> dict[str, Any]:
-    """Encode a frame as a JSON-ready mapping (non-finite ranges become ``null``).
+    """Encode a frame as a JSON-ready mapping (frame format :data:`FRAME_FORMAT`).
+
+    Non-finite ranges become ``null``.
 
     Args:
         frame: The frame.
 
     Returns:
-        ``{"time", "odometry": [x, y, theta], "scan": {...} | null, "sonar": [...] | null,
-        "truth": [x, y, theta] | null}``.
+        ``{"time", "odometry": [x, y, theta], "scan": {...} | null, "sonar": [reading, ...],
+        "truth": [x, y, theta] | null}``, each sonar reading as :func:`sonar_to_json`.
     """
     scan: dict[str, Any] | None = None
     if frame.scan is not None:
@@ -176,7 +232,7 @@ def frame_to_json(frame: Frame) -> dict[str, Any]:
         "time": frame.time,
         "odometry": _pose_json(frame.odometry),
         "scan": scan,
-        "sonar": None if frame.sonar is None else _finite_or_none(frame.sonar),
+        "sonar": [sonar_to_json(r) for r in frame.sonar],
         "truth": _pose_json(frame.truth),
     }
 
@@ -222,10 +278,88 @@ def _ranges(value: Any, key: str) -> FloatArray:
 
 _FRAME_KEYS = frozenset({"time", "odometry", "scan", "sonar", "truth"})
 _SCAN_KEYS = frozenset({"ranges", "angle_min", "angle_increment", "max_range", "laser_offset"})
+_SONAR_KEYS = frozenset({"time", "odometry", "ranges", "max_range", "mounts"})
+
+
+def _sonar_from(value: Any, key: str) -> SonarReading:
+    if not isinstance(value, dict):
+        raise _FrameFormatError(key, f"expected a sonar reading object, got {value!r}")
+    unknown = set(value) - _SONAR_KEYS
+    if unknown:
+        raise _FrameFormatError(
+            f"{key}.{sorted(unknown)[0]}",
+            f"unknown key(s) {sorted(unknown)}; allowed: {sorted(_SONAR_KEYS)}",
+        )
+    for name in ("time", "ranges", "max_range", "mounts"):
+        if name not in value:
+            raise _FrameFormatError(f"{key}.{name}", f"missing required key {name!r}")
+    ranges = _ranges(value["ranges"], f"{key}.ranges")
+    raw_mounts = value["mounts"]
+    if not isinstance(raw_mounts, list) or len(raw_mounts) != len(ranges):
+        raise _FrameFormatError(
+            f"{key}.mounts",
+            f"expected {len(ranges)} mounting poses [x, y, theta] (one per range), got "
+            f"{len(raw_mounts) if isinstance(raw_mounts, list) else repr(raw_mounts)}",
+        )
+    mounts = np.array(
+        [_pose_from(m, f"{key}.mounts[{i}]") for i, m in enumerate(raw_mounts)], dtype=np.float64
+    ).reshape(-1, 3)
+    max_range = _number(value["max_range"], f"{key}.max_range")
+    if max_range <= 0:
+        raise _FrameFormatError(f"{key}.max_range", f"expected a positive range, got {max_range}")
+    odometry = value.get("odometry")
+    return SonarReading(
+        timestamp=_number(value["time"], f"{key}.time"),
+        ranges=ranges,
+        mounts=mounts,
+        max_range=max_range,
+        odometry=None if odometry is None else _pose_from(odometry, f"{key}.odometry"),
+    )
+
+
+def _sonar_readings(value: Any, time: float, odometry: Pose2D) -> tuple[SonarReading, ...]:
+    """The ``sonar`` of a frame: reading objects (format 2) or one ring's ranges (format 1)."""
+    if value is None:
+        return ()
+    if not isinstance(value, list):
+        raise _FrameFormatError("sonar", "expected a list of sonar readings")
+    if not value:
+        return ()
+    if all(v is None or (isinstance(v, int | float) and not isinstance(v, bool)) for v in value):
+        # frame format 1: the ranges of one even ring at the robot's centre, read at the frame
+        ranges = _ranges(value, "sonar")
+        return (
+            SonarReading(
+                timestamp=time,
+                ranges=ranges,
+                mounts=even_sonar_ring(len(ranges)),
+                max_range=LEGACY_SONAR_MAX_RANGE_M,
+                odometry=odometry,
+            ),
+        )
+    readings = tuple(_sonar_from(v, f"sonar[{i}]") for i, v in enumerate(value))
+    for i in range(1, len(readings)):
+        if readings[i].timestamp < readings[i - 1].timestamp:
+            raise _FrameFormatError(
+                f"sonar[{i}].time",
+                f"sonar readings must be oldest first ({readings[i].timestamp} after "
+                f"{readings[i - 1].timestamp})",
+            )
+    if readings and readings[-1].timestamp > time + 1e-9:
+        raise _FrameFormatError(
+            f"sonar[{len(readings) - 1}].time",
+            f"a sonar reading at {readings[-1].timestamp} s is later than its frame ({time} s)",
+        )
+    return readings
 
 
 def frame_from_json(data: Mapping[str, Any]) -> Frame:
-    """Decode a frame written by :func:`frame_to_json`.
+    """Decode a frame written by :func:`frame_to_json` (frame format 2 or 1).
+
+    A format-1 ``sonar`` (a list of ranges) becomes one reading at the frame's time and
+    odometry, of the even ring of that many sonars at the robot's centre (sonar 0 forward,
+    counter-clockwise) with the no-return range :data:`LEGACY_SONAR_MAX_RANGE_M`. ``null``
+    or a missing ``sonar`` means no readings.
 
     Args:
         data: The decoded JSON object.
@@ -273,13 +407,12 @@ def frame_from_json(data: Mapping[str, Any]) -> Frame:
                 Pose2D(0.0, 0.0, 0.0) if offset is None else _pose_from(offset, "scan.laser_offset")
             ),
         )
-    sonar = data.get("sonar")
     truth = data.get("truth")
     return Frame(
         time=time,
         odometry=odometry,
         scan=scan,
-        sonar=None if sonar is None else _ranges(sonar, "sonar"),
+        sonar=_sonar_readings(data.get("sonar"), time, odometry),
         truth=None if truth is None else _pose_from(truth, "truth"),
     )
 

@@ -147,8 +147,6 @@ class LemLocalizer:
         self._best = -1
         self._stable = 0
         self._last_step: float | None = None
-        n = 16
-        self._sonar_angles = 2 * np.pi * np.arange(n) / n
         lo = np.array([p.min(axis=0) for p in lemset.polygons])
         hi = np.array([p.max(axis=0) for p in lemset.polygons])
         self._var_xy = (hi - lo) ** 2 / 12.0
@@ -159,18 +157,22 @@ class LemLocalizer:
             self._readings.popleft()
 
     def predict(self, motion: Pose2D, frame: Frame) -> None:
-        """Keep the frame's sonar ring reading and the odometer travel."""
+        """Keep every sonar ring reading of the frame and the odometer travel.
+
+        Each reading is placed with its own geometry and odometry: sonar ``i``'s return is
+        ``mounts[i] ⊕ (range, 0)`` in the robot frame at the reading's time, carried into the
+        odom frame by the odometry pose of that time (the frame's, when the reading has none).
+        Returns at or beyond the reading's ``max_range`` or ``sonar_max_range_m`` are dropped.
+        """
         self._travel += math.hypot(motion.x, motion.y)
         self._odom = frame.odometry.as_array()
         self._time = frame.time
-        if frame.sonar is not None and self.options.sensor in ("sonar", "both"):
-            r = np.asarray(frame.sonar, dtype=np.float64)
-            if len(r) != len(self._sonar_angles):
-                self._sonar_angles = 2 * np.pi * np.arange(len(r)) / len(r)
-            ok = np.isfinite(r) & (r > 0) & (r < self.options.sonar_max_range_m)
-            a = self._sonar_angles[ok]
-            local = np.column_stack([r[ok] * np.cos(a), r[ok] * np.sin(a)])
-            self._add(frame.time, self._odom, local, r[ok])
+        if self.options.sensor not in ("sonar", "both"):
+            return
+        for reading in frame.sonar:
+            local, ranges = reading.points(self.options.sonar_max_range_m)
+            odom = self._odom if reading.odometry is None else reading.odometry.as_array()
+            self._add(reading.timestamp, odom, local, ranges)
 
     def update(self, scan: LaserScan, world_map: Any) -> None:
         """One LEM matching step and one Bayes step over the subdivisions."""

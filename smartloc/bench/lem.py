@@ -269,8 +269,9 @@ def _filter_run(trials: int, updates: int, seed: int, options: Any = None) -> di
     the robot at the end of the run (the robot drives 0.4 m per window, so it rarely changes
     subdivision).
     """
-    from smartloc.io.records import LaserScan
+    from smartloc.io.records import LaserScan, SonarReading
     from smartloc.se2 import Pose2D, between
+    from smartloc.sim.sensors import SonarOptions
     from smartloc.sim.world import load_world
     from smartloc.sources import Frame
     from smartloc_lem.localizer import LemLocalizer, LemLocalizerOptions
@@ -284,12 +285,16 @@ def _filter_run(trials: int, updates: int, seed: int, options: Any = None) -> di
     no_scan = LaserScan(timestamp=0.0, ranges=np.zeros(0), angle_min=0.0,
                         angle_increment=0.0, max_range=1.0)  # fmt: skip
     hits = np.zeros(updates)
+    sonar = SonarOptions()  # make_trials' ring: the simulator's default
+    ring = sonar.mount_poses()
     for tr in drawn:
         loc = LemLocalizer(LemLocalizerOptions(lemset="(in memory)"), lemset)
         prev = tr.readings[0][1]
         done = 0
         for k, (ranges, odom) in enumerate(tr.readings):
-            frame = Frame(time=k / 24.0, odometry=Pose2D.from_array(odom), sonar=ranges)
+            at = Pose2D.from_array(odom)
+            reading = SonarReading(k / 24.0, ranges, ring, sonar.max_range_m, odometry=at)
+            frame = Frame(time=k / 24.0, odometry=at, sonar=(reading,))
             loc.predict(Pose2D.from_array(between(prev, odom)), frame)
             prev = odom
             if (k + 1) % per_window == 0 and done < updates:

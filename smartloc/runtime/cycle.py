@@ -488,7 +488,7 @@ class Runtime:
             "odometry": list(frame.odometry),
             "n_beams": None if frame.scan is None else frame.scan.n_beams,
             "n_valid": None if frame.scan is None else int(np.count_nonzero(frame.scan.valid)),
-            "sonar": None if frame.sonar is None else len(frame.sonar),
+            "sonar": len(frame.sonar),
             "truth": None if frame.truth is None else list(frame.truth),
         }
         record = CycleRecord(

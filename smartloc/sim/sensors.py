@@ -9,24 +9,37 @@ with probability ``dropout`` a beam returns nothing (reported as ``max_range``, 
 "no return" convention), and beams that hit nothing read ``max_range`` too. Defaults mimic the
 SICK LMS of seed 001 and the Intel log (181 beams over 180°, 81.83 m no-return value) [G].
 
-Sonar ring (:class:`SonarOptions`): ``count`` sonars evenly spaced round the body (16 [S]),
-each a cone of ``cone_deg`` sampled by ``rays_per_cone`` rays; a ray whose incidence angle on
-the surface exceeds ``specular_deg`` is lost to specular reflection; the reading is the nearest
-non-specular ray's range (plus noise), or ``max_range`` (5 m [S]) when every ray is lost.
+Sonar ring (:class:`SonarOptions`): by default ``count`` sonars evenly spaced round the body
+(16 [S]) at ``ring_radius_m`` from the centre (0 [G]), or any list of ``mounts`` (each sonar's
+``x_m, y_m, theta_deg`` in the robot frame, e.g. a Pioneer's front and back arrays on the body
+outline). Each sonar is a cone of ``cone_deg`` round its mounting heading, cast from its
+mounting point and sampled by ``rays_per_cone`` rays; a ray whose incidence angle on the
+surface exceeds ``specular_deg`` is lost to specular reflection; the reading is the nearest
+non-specular ray's range from the sonar (plus noise), or ``max_range`` (5 m [S]) when every
+ray is lost.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
+from smartloc.io.records import even_sonar_ring
 from smartloc.se2 import Pose2D
 from smartloc.sim.geometry import Shapes, cast_rays
 
-__all__ = ["LaserOptions", "SonarOptions", "laser_angles", "simulate_laser", "simulate_sonar"]
+__all__ = [
+    "LaserOptions",
+    "SonarMount",
+    "SonarOptions",
+    "laser_angles",
+    "simulate_laser",
+    "simulate_sonar",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -47,13 +60,51 @@ class LaserOptions(BaseModel):
     )
 
 
+class SonarMount(BaseModel):
+    """Where one sonar sits on the robot and which way it faces (robot frame, base_link)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    x_m: float = Field(
+        ..., allow_inf_nan=False, description="Forward offset from the centre, metres."
+    )
+    y_m: float = Field(..., allow_inf_nan=False, description="Leftward offset, metres.")
+    theta_deg: float = Field(
+        ...,
+        allow_inf_nan=False,
+        ge=-360,
+        le=360,
+        description="Heading of the sonar's axis, degrees counter-clockwise from forward.",
+    )
+
+
 class SonarOptions(BaseModel):
     """The simulated sonar ring."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     enabled: bool = Field(True, description="Simulate the sonar ring.")
-    count: int = Field(16, ge=1, description="Number of sonars round the body [S].")
+    count: int = Field(
+        16,
+        ge=1,
+        description=(
+            "Number of sonars of the default even ring [S] (sonar 0 forward, counter-clockwise);"
+            " with 'mounts' leave it out or give the number of mounts."
+        ),
+    )
+    ring_radius_m: float = Field(
+        0.0,
+        ge=0,
+        allow_inf_nan=False,
+        description="Distance of the default even ring's sonars from the centre, metres [G].",
+    )
+    mounts: tuple[SonarMount, ...] | None = Field(
+        None,
+        description=(
+            "Each sonar's mounting pose {x_m, y_m, theta_deg} in the robot frame, in reading"
+            " order (replaces the even ring of 'count' sonars at 'ring_radius_m')."
+        ),
+    )
     max_range_m: float = Field(5.0, gt=0, description="Maximum range, metres [S].")
     cone_deg: float = Field(15.0, gt=0, description="Full cone width, degrees [G].")
     rays_per_cone: int = Field(5, ge=1, description="Rays sampling each cone [G].")
@@ -62,6 +113,53 @@ class SonarOptions(BaseModel):
     )
     range_noise_m: float = Field(0.02, ge=0, description="Range noise standard deviation, m.")
     rate_hz: float = Field(24.0, gt=0, description="Ring readings per second [S].")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _count_from_mounts(cls, data: Any) -> Any:
+        if (
+            isinstance(data, dict)
+            and isinstance(data.get("mounts"), list | tuple)
+            and data["mounts"]
+            and "count" not in data
+        ):
+            return {**data, "count": len(data["mounts"])}
+        return data
+
+    @field_validator("mounts")
+    @classmethod
+    def _mounts_agree(
+        cls, mounts: tuple[SonarMount, ...] | None, info: ValidationInfo
+    ) -> tuple[SonarMount, ...] | None:
+        if mounts is None:
+            return None
+        if not mounts:
+            raise ValueError(
+                "mounts lists no sonars; give at least one {x_m, y_m, theta_deg}, or leave"
+                " mounts out for the even ring of 'count' sonars"
+            )
+        count = info.data.get("count")
+        if count is not None and count != len(mounts):
+            raise ValueError(
+                f"count is {count} but mounts lists {len(mounts)} sonars; leave count out when"
+                " giving mounts (it is their number)"
+            )
+        if info.data.get("ring_radius_m", 0.0) != 0.0:
+            raise ValueError(
+                "ring_radius_m places the default even ring; with mounts give each sonar's"
+                " x_m and y_m instead"
+            )
+        return mounts
+
+    def mount_poses(self) -> FloatArray:
+        """``(count, 3)`` mounting poses in the robot frame: ``x, y`` (m), heading (rad)."""
+        if self.mounts is None:
+            return even_sonar_ring(self.count, self.ring_radius_m)
+        out = np.array(
+            [(m.x_m, m.y_m, math.radians(m.theta_deg)) for m in self.mounts], dtype=np.float64
+        )
+        out.flags.writeable = False
+        return out
 
 
 def laser_angles(options: LaserOptions) -> FloatArray:
@@ -113,27 +211,42 @@ def simulate_sonar(
     shapes: Shapes,
     people: FloatArray,
     rng: np.random.Generator,
+    mounts: FloatArray | None = None,
 ) -> FloatArray:
     """One reading of the sonar ring.
 
     Args:
         options: The ring.
-        robot_pose: The robot's true pose (sonars sit at its centre, facing outwards).
+        robot_pose: The robot's true pose.
         shapes: Static geometry.
         people: ``(P, 3)`` people discs.
         rng: The sonar's generator.
+        mounts: Precomputed :meth:`SonarOptions.mount_poses` (optional).
 
     Returns:
-        ``(count,)`` ranges in metres, sonar 0 facing forward, counter-clockwise.
+        ``(count,)`` ranges in metres from each sonar's mounting point, in mounting order (for
+        the default ring: sonar 0 facing forward, counter-clockwise).
     """
-    n, k = options.count, options.rays_per_cone
-    centres = 2 * math.pi * np.arange(n) / n
+    m = options.mount_poses() if mounts is None else mounts
+    n, k = m.shape[0], options.rays_per_cone
     half = math.radians(options.cone_deg) / 2
     spread = np.linspace(-half, half, k) if k > 1 else np.zeros(1)
-    angles = (centres[:, None] + spread[None, :]).ravel() + robot_pose.theta
-    rng_true, cos_inc = cast_rays(
-        (robot_pose.x, robot_pose.y), angles, shapes, options.max_range_m, people
-    )
+    angles = (m[:, 2][:, None] + spread[None, :]).ravel() + robot_pose.theta
+    c, s = math.cos(robot_pose.theta), math.sin(robot_pose.theta)
+    ox = robot_pose.x + c * m[:, 0] - s * m[:, 1]
+    oy = robot_pose.y + s * m[:, 0] + c * m[:, 1]
+    if np.all(m[:, :2] == m[0, :2]):  # one mounting point (the default ring at the centre)
+        rng_true, cos_inc = cast_rays(
+            (float(ox[0]), float(oy[0])), angles, shapes, options.max_range_m, people
+        )
+    else:
+        rng_true = np.empty(n * k)
+        cos_inc = np.empty(n * k)
+        for i in range(n):
+            part = slice(i * k, (i + 1) * k)
+            rng_true[part], cos_inc[part] = cast_rays(
+                (float(ox[i]), float(oy[i])), angles[part], shapes, options.max_range_m, people
+            )
     specular = cos_inc < math.cos(math.radians(options.specular_deg))
     usable = np.where(specular | (rng_true >= options.max_range_m), np.inf, rng_true)
     nearest = usable.reshape(n, k).min(axis=1)

@@ -3,7 +3,8 @@
 Time advances from one sensor event to the next: laser scans every ``1 / laser.rate_hz`` s and
 sonar readings every ``1 / sonar.rate_hz`` s (24 Hz [S]); a tick where both are due carries
 both. Each tick yields one :class:`~smartloc.sources.Frame` (time, cumulative odometry pose,
-the scan and/or sonar ranges of the tick, the true pose). Between ticks the robot drives the
+the scan and/or the sonar ring reading of the tick with its mounting geometry and odometry, the
+true pose). Between ticks the robot drives the
 wheel command of its current motion mode (``random`` exploration, ``planned`` path following,
 ``stop``), the people walk, scripted events happen (a crowd gathering, a kidnapping) and the
 odometry integrates the noisy motion.
@@ -29,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.errors import OutputFileError
 from smartloc.io.carmen import write_carmen
-from smartloc.io.records import LaserScan, OdometryReading, TruePose
+from smartloc.io.records import LaserScan, OdometryReading, SonarReading, TruePose
 from smartloc.io.tum import write_tum
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.maps.ros_map import write_ros_map
@@ -166,6 +167,7 @@ class Simulator:
         self._laser_angles = laser_angles(o.laser)
         lx, ly, ldeg = o.laser.offset
         self._laser_offset = Pose2D(lx, ly, math.radians(ldeg))
+        self._sonar_mounts = o.sonar.mount_poses()
         self._kidnaps = sorted(
             (e for e in world.model.events if isinstance(e, KidnapEvent)), key=lambda e: e.time_s
         )
@@ -263,7 +265,7 @@ class Simulator:
         odo = self.odometry.pose
         people = self.crowd.discs()
         scan: LaserScan | None = None
-        sonar: FloatArray | None = None
+        sonar: tuple[SonarReading, ...] = ()
         if laser_due:
             laser_pose = Pose2D.from_array(compose(truth.as_array(), self._laser_offset.as_array()))
             ranges, true_ranges = simulate_laser(
@@ -286,7 +288,18 @@ class Simulator:
             self._laser_k += 1
             self.scans += 1
         if sonar_due:
-            sonar = simulate_sonar(o.sonar, truth, self.world.shapes, people, self._rng["sonar"])
+            ranges = simulate_sonar(
+                o.sonar, truth, self.world.shapes, people, self._rng["sonar"], self._sonar_mounts
+            )
+            sonar = (
+                SonarReading(
+                    timestamp=t,
+                    ranges=ranges,
+                    mounts=self._sonar_mounts,
+                    max_range=o.sonar.max_range_m,
+                    odometry=odo,
+                ),
+            )
             self._sonar_k += 1
             self.sonar_readings += 1
         self.frame_count += 1

@@ -22,6 +22,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.hookspecs import SetupContext, SourceSpec, hookimpl
+from smartloc.io.records import SonarReading
 from smartloc.sim.simulator import SimOptions, Simulator
 from smartloc.sim.world import ScenarioEvent, load_world, with_events
 from smartloc.sources import Frame, MotionCommand
@@ -44,8 +45,9 @@ class SimulatorSourceOptions(BaseModel):
     frames: Literal["scan", "event"] = Field(
         "scan",
         description=(
-            "'scan': one frame per laser scan, carrying the latest sonar ring reading; "
-            "'event': one frame per laser or sonar event (sonar-only frames have no scan)."
+            "'scan': one frame per laser scan, carrying every sonar ring reading since the "
+            "previous scan frame (each with its own time and odometry); 'event': one frame "
+            "per laser or sonar event (sonar-only frames have no scan)."
         ),
     )
     sim: SimOptions = Field(
@@ -76,24 +78,29 @@ class SimulatorSource:
         self.commands: list[MotionCommand] = []
 
     def frames(self) -> Iterator[Frame]:
-        """Yield frames until ``max_frames`` or :meth:`close`."""
+        """Yield frames until ``max_frames`` or :meth:`close`.
+
+        With ``every="scan"`` each frame carries every sonar reading taken since the previous
+        scan frame (the ones of its own instant included), oldest first; none is dropped or
+        repeated.
+        """
         sim = self.simulator
         count = 0
-        sonar = None
+        pending: list[SonarReading] = []
         while not self._closed and (self.max_frames is None or count < self.max_frames):
             frame = sim.step()
-            if frame.sonar is not None:
-                sonar = frame.sonar
             if self.every == "scan":
+                pending.extend(frame.sonar)
                 if frame.scan is None:
                     continue
                 frame = Frame(
                     time=frame.time,
                     odometry=frame.odometry,
                     scan=frame.scan,
-                    sonar=sonar,
+                    sonar=tuple(pending),
                     truth=frame.truth,
                 )
+                pending.clear()
             count += 1
             yield frame
 

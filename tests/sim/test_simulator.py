@@ -27,7 +27,8 @@ def test_frame_schedule_merges_laser_and_sonar_rates() -> None:
     frames = [sim.step() for _ in range(33)]
     one_second = [f for f in frames if f.time < 1.0 - 1e-9]
     assert sum(f.scan is not None for f in one_second) == 10
-    assert sum(f.sonar is not None for f in one_second) == 24
+    assert sum(len(f.sonar) for f in one_second) == 24
+    assert all(len(f.sonar) <= 1 for f in frames)  # one reading per sonar event
     assert len(one_second) == 32  # 10 + 24, minus the two instants where both are due
     times = [f.time for f in frames]
     assert times == sorted(times) and times[0] == 0.0
@@ -140,7 +141,9 @@ def test_written_frames_replay_as_a_recorded_source(tmp_path) -> None:  # type: 
     write_simulation(sim, 30, tmp_path)
     frames = list(RecordedSource(tmp_path / "frames.jsonl").frames())
     assert len(frames) == 30
-    assert sum(f.sonar is not None for f in frames) == sim.sonar_readings
+    assert sum(len(f.sonar) for f in frames) == sim.sonar_readings
+    written = [r for f in frames for r in f.sonar]
+    assert all(r.mounts.shape == (16, 3) and r.max_range == 5.0 for r in written)
     carmen = list(RecordedSource(tmp_path / "sim.log").frames())
     assert len(carmen) == sim.scans
 
@@ -208,3 +211,18 @@ def test_robot_and_people_never_deadlock_in_a_busy_corridor() -> None:
     assert sim.distance > 15.0
     moved = [p for p in sim.crowd.people if p.state == 0]
     assert len(moved) == 10
+
+
+def test_a_sonar_reading_carries_its_time_odometry_and_the_configured_mounting() -> None:
+    mounts = [{"x_m": 0.2, "y_m": 0.1 * k, "theta_deg": 30.0 * k} for k in range(3)]
+    opts = SimOptions(sonar=SonarOptions.model_validate({"mounts": mounts, "max_range_m": 4.0}))
+    sim = Simulator(load_world("corridor"), opts, seed=1)
+    frames = [sim.step() for _ in range(20)]
+    readings = [(f, f.sonar[0]) for f in frames if f.sonar]
+    assert len(readings) == sum(f.time < frames[-1].time + 1e-9 for f, _ in readings) > 10
+    for frame, reading in readings:
+        assert reading.timestamp == frame.time and reading.odometry == frame.odometry
+        assert reading.max_range == 4.0 and reading.n_sonars == 3
+        np.testing.assert_allclose(
+            reading.mounts, [[0.2, 0.1 * k, math.radians(30.0 * k)] for k in range(3)]
+        )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import textwrap
 from pathlib import Path
 
@@ -16,7 +17,7 @@ from smartloc.sources import ClosedLoopSource
 REPO = Path(__file__).resolve().parents[2]
 
 
-def test_source_yields_scan_frames_with_the_latest_sonar() -> None:
+def test_source_yields_scan_frames_with_every_sonar_reading_since_the_last() -> None:
     spec = smartloc_sources()[0]
     assert spec.name == "simulator"
     opts = SimulatorSourceOptions(world="corridor", max_frames=12)
@@ -25,8 +26,38 @@ def test_source_yields_scan_frames_with_the_latest_sonar() -> None:
     frames = list(source.frames())
     assert len(frames) == 12
     assert all(f.scan is not None for f in frames)
-    assert all(f.sonar is not None and f.sonar.shape == (16,) for f in frames)
     assert [round(f.time, 9) for f in frames] == [round(k / 10, 9) for k in range(12)]
+    # 24 Hz sonar through 10 Hz scans: frame k carries the rings j fired in ((k-1)/10, k/10],
+    # i.e. 24 (k-1) < 10 j <= 24 k: 2 or 3 per frame (the first, at t = 0, the one fired with it)
+    counts = [len(f.sonar) for f in frames]
+    fired = [sum(1 for j in range(40) if 24 * (k - 1) < 10 * j <= 24 * k) for k in range(12)]
+    assert counts == fired
+    assert counts[0] == 1 and set(counts[1:]) == {2, 3}
+    assert sum(counts) == source.simulator.sonar_readings  # none dropped, none repeated
+    for prev, frame in itertools.pairwise(frames):
+        times = [r.timestamp for r in frame.sonar]
+        assert times == sorted(times) and prev.time < times[0] and times[-1] <= frame.time
+
+
+def test_scan_frames_carry_the_same_readings_as_the_event_stream() -> None:
+    """Reference: the same seed through ``frames: event`` (every sensor event its own frame);
+    each ring keeps its own time and the odometry of its own instant, not the scan's."""
+
+    def run(every: str, frames: int) -> list:
+        opts = SimulatorSourceOptions(world="office_floor", seed=3, frames=every, max_frames=frames)
+        ctx = SetupContext(rng=np.random.default_rng(0))
+        return list(smartloc_sources()[0].create(opts, ctx).frames())
+
+    events = [(f.time, f.odometry, f.sonar[0]) for f in run("event", 220) if f.sonar]
+    by_scan = run("scan", 60)
+    carried = [r for f in by_scan for r in f.sonar]
+    n = len(carried)
+    assert n > 100
+    for (time, odometry, want), got in zip(events[:n], carried, strict=True):
+        assert got.timestamp == time and got.odometry == odometry
+        np.testing.assert_array_equal(got.ranges, want.ranges)
+    moved = [r for f in by_scan for r in f.sonar if r.odometry != f.odometry]
+    assert len(moved) > n // 2  # the robot drives between a ring and its scan frame
 
 
 def test_run_seed_decides_the_simulation() -> None:

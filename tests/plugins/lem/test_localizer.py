@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from smartloc.hookspecs import CycleView, Estimate, SetupContext
-from smartloc.io.records import LaserScan
+from smartloc.io.records import LaserScan, SonarReading
 from smartloc.se2 import Pose2D, between
 from smartloc.sources import Frame
 from smartloc_lem.lemset import save_lemset
@@ -31,7 +31,8 @@ def _feed(loc: LemLocalizer, trial: Any) -> None:
         motion = Pose2D.from_array(between(prev, odom))
         prev = odom
         t = k / 24.0
-        loc.predict(motion, Frame(time=t, odometry=Pose2D.from_array(odom), sonar=ranges))
+        reading = SonarReading.even_ring(t, ranges, 5.0)
+        loc.predict(motion, Frame(time=t, odometry=Pose2D.from_array(odom), sonar=(reading,)))
         if k % 12 == 11:
             loc.update(_scan(t), None)
 

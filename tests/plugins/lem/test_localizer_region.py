@@ -13,7 +13,7 @@ from smartloc_lem.localizer import LemLocalizer, LemLocalizerOptions
 
 def _run(lemset: Any, world: Any, **options: Any) -> LemLocalizer:
     from smartloc.bench.lem import TrialOptions, make_trials
-    from smartloc.io.records import LaserScan
+    from smartloc.io.records import LaserScan, SonarReading
 
     loc = LemLocalizer(LemLocalizerOptions(lemset="unused.npz", **options), lemset)
     trial = make_trials(world, 1, np.random.default_rng(4), TrialOptions())[0]
@@ -22,7 +22,9 @@ def _run(lemset: Any, world: Any, **options: Any) -> LemLocalizer:
     for k, (ranges, odom) in enumerate(trial.readings):
         motion = Pose2D.from_array(between(prev, odom))
         prev = odom
-        loc.predict(motion, Frame(time=k / 24.0, odometry=Pose2D.from_array(odom), sonar=ranges))
+        reading = SonarReading.even_ring(k / 24.0, ranges, 5.0)
+        frame = Frame(time=k / 24.0, odometry=Pose2D.from_array(odom), sonar=(reading,))
+        loc.predict(motion, frame)
         if k % 12 == 11:
             loc.update(scan, None)
     return loc

@@ -11,7 +11,7 @@ from pydantic import ValidationError
 
 from smartloc.errors import PluginError
 from smartloc.hookspecs import SetupContext
-from smartloc.io.records import LaserScan
+from smartloc.io.records import LaserScan, SonarReading
 from smartloc.se2 import Pose2D
 from smartloc.sources import Frame
 from smartloc_lem.localizer import LemLocalizer, LemLocalizerOptions, create_localizer
@@ -71,7 +71,9 @@ def _steps(loc: LemLocalizer, seconds: float, monkeypatch: pytest.MonkeyPatch) -
     ring = np.full(16, 2.0)
     for k in range(round(seconds * 10)):
         t = k / 10
-        loc.predict(Pose2D(0.0, 0.0, 0.0), Frame(time=t, odometry=Pose2D(0, 0, 0), sonar=ring))
+        reading = SonarReading.even_ring(t, ring, 5.0)
+        frame = Frame(time=t, odometry=Pose2D(0, 0, 0), sonar=(reading,))
+        loc.predict(Pose2D(0.0, 0.0, 0.0), frame)
         loc.update(_scan(t), None)
     return stepped
 
