@@ -10,9 +10,11 @@ from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, ou
 
 __all__ = ["conform"]
 
+RECORD_NAMES = ("run.jsonl", "cycles.jsonl")  # smartloc run --out; replay and demo
+
 
 @click.command("conform")
-@click.argument("run_file", metavar="RUN.jsonl", type=click.Path(path_type=Path, dir_okay=False))
+@click.argument("run_file", metavar="RUN.jsonl", type=click.Path(path_type=Path))
 @click.argument("net_file", metavar="NET", type=click.Path(path_type=Path, dir_okay=False))
 @format_option
 @click.pass_context
@@ -24,12 +26,14 @@ def conform(ctx: click.Context, run_file: Path, net_file: Path, fmt: str) -> Non
     recorded marking differs is reported with the events, both markings and the transitions
     that should have fired. The replay then continues from the recorded marking to count
     every deviation (fitness = conforming cycles / cycles). Exit 0 when the run conforms,
-    1 when it deviates, 2 for unreadable input.
+    1 when it deviates, 2 for unreadable input. RUN.jsonl may also be the run directory
+    (its run.jsonl from smartloc run --out, or cycles.jsonl from replay and demo).
 
     \b
     Examples:
       smartloc conform runs/paper/run.jsonl nets/smart_localization.yaml
       smartloc conform runs/paper/run.jsonl nets/smart_localization.yaml --format json
+      smartloc conform runs/demo nets/smart_localization.yaml
     """
     from smartloc.net.io import load_net
     from smartloc.resources import find_bundled_net
@@ -41,6 +45,7 @@ def conform(ctx: click.Context, run_file: Path, net_file: Path, fmt: str) -> Non
         if bundled is not None:
             net_file = bundled
     net = load_net(net_file)
+    run_file = _record_in(run_file)
     run = read_run(run_file)
     report = conform_run(run, net, net_sha256=file_sha256(net_file))
     if fmt == "json":
@@ -70,3 +75,19 @@ def conform(ctx: click.Context, run_file: Path, net_file: Path, fmt: str) -> Non
             console.print(f"  {first.reason}", markup=False)
     if not report.ok:
         ctx.exit(EXIT_CHECK_FAILED)
+
+
+def _record_in(path: Path) -> Path:
+    """The run record a path names: the file itself, or the record inside a run directory."""
+    if not path.is_dir():
+        return path
+    for name in RECORD_NAMES:
+        if (path / name).is_file():
+            return path / name
+    from smartloc.errors import InputFileError
+
+    raise InputFileError.single(
+        f"no run record in this folder (looked for {' and '.join(RECORD_NAMES)})",
+        file=str(path),
+        hint="give the record file, or the folder `smartloc run/replay/demo --out` wrote",
+    )
