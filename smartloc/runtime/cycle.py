@@ -15,6 +15,7 @@ behaviour, observer and source-command failures are recorded. The run goes on.
 
 from __future__ import annotations
 
+import inspect
 import logging
 import math
 import time
@@ -188,6 +189,15 @@ def _culprit(exc: BaseException, registry: Registry, hook: str) -> str:
     return found
 
 
+def _method_signature(protocol: type, name: str) -> str:
+    """``name(arg, ...)`` of a protocol method, without ``self``, for a hint."""
+    try:
+        params = list(inspect.signature(getattr(protocol, name)).parameters)
+    except (TypeError, ValueError):  # pragma: no cover - protocols here are plain methods
+        return name
+    return f"{name}({', '.join(p for p in params if p != 'self')})"
+
+
 class Runtime:
     """Runs the cycle for a resolved robot config.
 
@@ -288,7 +298,10 @@ class Runtime:
             missing = [m for m in dir(protocol) if not m.startswith("_") and not hasattr(obj, m)]
             raise PluginError(
                 f"{kind} {part.name!r} (plugin {part.provided.plugin!r}) is not a"
-                f" {protocol.__name__}: missing {', '.join(missing) or 'methods'}"
+                f" {protocol.__name__}: missing {', '.join(missing) or 'methods'} (hint: add"
+                f" {'; '.join(_method_signature(protocol, m) for m in missing) or 'them'} to"
+                f" {type(obj).__name__}; the {protocol.__name__} protocol is in docs/plugins.md,"
+                " 'The parts plugins build')"
             )
         return _Part(part.name, part.provided.plugin, obj)
 
