@@ -394,3 +394,35 @@ def test_lem_build_copies_a_cached_set_and_no_cache_builds(
     assert not build("c.npz", "--no-cache")["from_cache"] and builds == [5, 5]
     _assert_same_set(load_lemset(tmp_path / "c.npz"), load_lemset(tmp_path / "a.npz"))
     assert list((tmp_path / "cache" / "lemsets").iterdir()) == [cached]
+
+
+def test_two_processes_filling_the_same_entry_both_succeed(tmp_path: Path) -> None:
+    """Two processes that miss at once both build and store; the entry is one whole file."""
+    import subprocess
+    import sys
+
+    script = (
+        "import sys\n"
+        "from pathlib import Path\n"
+        "import numpy as np\n"
+        "from smartloc_lem.cache import cached_lemset\n"
+        "from smartloc_lem.lemset import LemOptions, MapGeometry\n"
+        "from smartloc_lem.template import TemplateOptions\n"
+        "segs = np.array([[0, 0, 4, 0], [4, 0, 4, 3], [4, 3, 0, 3], [0, 3, 0, 0]], float)\n"
+        "box = MapGeometry('box', segs, (('A', np.array([[0, 0], [4, 0], [4, 3], [0, 3]])),))\n"
+        "opts = LemOptions(template=TemplateOptions(size=32), rotations=8)\n"
+        "for _ in range(3):\n"
+        "    got = cached_lemset(box, opts, 0, Path(sys.argv[1]))\n"
+        "    assert got.path is not None and len(got.lemset) == 1\n"
+        "    got.path.unlink(missing_ok=True)  # a miss again: more overlapping writes\n"
+        "assert cached_lemset(box, opts, 0, Path(sys.argv[1])).path is not None\n"
+    )
+    procs = [
+        subprocess.Popen([sys.executable, "-c", script, str(tmp_path)], stderr=subprocess.PIPE)
+        for _ in range(2)
+    ]
+    for p in procs:
+        _, err = p.communicate(timeout=120)
+        assert p.returncode == 0, err.decode()
+    (file,) = tmp_path.iterdir()  # one entry, no temporary file left
+    assert file.name.startswith("box-seed0-") and len(load_lemset(file)) == 1
