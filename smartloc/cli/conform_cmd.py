@@ -87,7 +87,7 @@ def _record_in(path: Path) -> Path:
     from smartloc.errors import InputFileError
 
     raise InputFileError.single(
-        f"no run record in this folder (looked for {' and '.join(RECORD_NAMES)})",
+        f"a run directory without a run record (looked for {' and '.join(RECORD_NAMES)})",
         file=str(path),
         hint="give the record file, or the folder `smartloc run/replay/demo --out` wrote",
     )

@@ -43,7 +43,7 @@ def test_a_folder_without_a_record_is_a_located_error(tmp_path: Path) -> None:
     code, stdout, stderr = invoke("conform", str(tmp_path), NET)
     assert code == 2
     assert (
-        f"{tmp_path}: no run record in this folder (looked for run.jsonl and cycles.jsonl)"
+        f"{tmp_path}: a run directory without a run record (looked for run.jsonl and cycles.jsonl)"
         in stderr
     )
     assert "Traceback" not in stdout + stderr
