@@ -652,7 +652,8 @@ def _plain_message(
     if kind in ("too_long", "too_short") and "actual_length" in ctx:
         bound = ctx.get("max_length" if kind == "too_long" else "min_length")
         side = "most" if kind == "too_long" else "least"
-        message = f"expected at {side} {bound} items, got {ctx['actual_length']}"
+        actual = len(value) if isinstance(value, list | tuple) else ctx["actual_length"]
+        message = f"expected at {side} {bound} items, got {actual}"
         return message, _field_hint(model_cls, path), False
     if kind == "string_too_short":
         return "must not be empty", "write at least one character", False
@@ -694,6 +695,20 @@ def _split_hint(text: str) -> tuple[str, str, bool]:
     return (what, fix, False) if sep else (text, "", False)
 
 
+def _too_short_only_after_item_errors(err: ErrorDetails) -> bool:
+    """A ``too_short`` that pydantic adds when items of a long-enough tuple failed.
+
+    A variadic tuple with ``min_length`` counts only the items that validated, so one bad
+    row of a one-row list also gave "expected at least 1 items, got 0". The item's own error
+    says what is wrong.
+    """
+    if err["type"] != "too_short":
+        return False
+    value = err.get("input")
+    bound = (err.get("ctx") or {}).get("min_length")
+    return isinstance(value, list | tuple) and isinstance(bound, int) and len(value) >= bound
+
+
 def validation_diagnostics(
     exc: ValidationError, doc: LocatedYaml, model_cls: type[BaseModel]
 ) -> list[Diagnostic]:
@@ -704,6 +719,8 @@ def validation_diagnostics(
     """
     grouped: dict[KeyPath, list[tuple[str, str, bool, bool]]] = {}
     for err in exc.errors(include_url=False):
+        if _too_short_only_after_item_errors(err):
+            continue
         loc = list(err["loc"])
         suffix = (err.get("ctx") or {}).get("loc_suffix")
         if isinstance(suffix, tuple | list):

@@ -162,7 +162,15 @@ def _resolve(base: Path, path: str) -> Path:
 
 
 def _create_replay(options: ReplayFiguresOptions, context: SetupContext) -> ReplayFigures:
-    figures = load_figures(_resolve(context.base_dir, options.path))
+    path = _resolve(context.base_dir, options.path)
+    if not path.exists():
+        raise ConfigError.single(
+            f"figures file not found (options.path {options.path!r})",
+            file=str(path),
+            hint="a relative path is read from the robot config's folder,"
+            f" {context.base_dir.resolve()}",
+        )
+    figures = load_figures(path)
     return ReplayFigures(options, figures.cycles)
 
 

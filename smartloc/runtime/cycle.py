@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from smartloc.errors import PluginError
+from smartloc.errors import InputFileError, PluginError
 from smartloc.hookspecs import (
     Behaviour,
     CycleView,
@@ -289,6 +289,12 @@ class Runtime:
             obj = part.provided.spec.create(part.options, ctx)
         except PluginError:
             raise
+        except InputFileError as exc:  # a file its options name: keep the located problems
+            raise type(exc)(
+                exc.diagnostics,
+                f"{kind} {part.name!r} (plugin {part.provided.plugin!r}) could not be created:"
+                f" {exc.summary}",
+            ) from exc
         except Exception as exc:
             raise PluginError(
                 f"{kind} {part.name!r} (plugin {part.provided.plugin!r}) could not be created:"
