@@ -105,7 +105,7 @@ def build(
     quiet: bool,
     fmt: str,
 ) -> None:
-    """Build a map from LOG_FILE (CARMEN or CMU): registration, mapping net, HIMM grid.
+    """Build a map from LOG_FILE (CARMEN, CMU, ROS bag): registration, mapping net, HIMM grid.
 
     Writes map.yaml + map.pgm (ROS map_server), map.png (with the trajectory),
     trajectory.tum (registered poses), registration.jsonl (one line per scan) and

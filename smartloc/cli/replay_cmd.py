@@ -107,7 +107,7 @@ def replay(
     force: bool,
     fmt: str,
 ) -> None:
-    """Replay a real laser log (CARMEN or CMU) through the smart-localization cycle.
+    """Replay a real laser log (CARMEN, CMU, ROS 1/2 bag) through the smart-localization cycle.
 
     MCL and dead reckoning localize, the monitors raise LocSucc/Obstacles events, the net
     decides which pose is published (absolute from MCL, relative from odometry, or none).
