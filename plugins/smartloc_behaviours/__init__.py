@@ -160,14 +160,21 @@ class SeedOptions(BaseModel):
         description="Config name of the region localizer to take the region from (None: the"
         " first localizer, in config order, that located one this cycle).",
     )
+    reseed_on_change: bool = Field(
+        False,
+        description="While the seed place stays marked, seed again whenever the located"
+        " region changes (the region localizer now locates another subdivision), so an early"
+        " wrong location is corrected; False: seed once per marking [G].",
+    )
 
 
 class SeedBehaviour:
     """``seed: located_subdivision`` -> MCL's samples uniform inside the located region.
 
     Seeds once when the action appears in the marking; while the place stays marked it does
-    nothing more; when no localizer has located a region on that cycle it retries on the next
-    cycles (logging a warning once) until one is.
+    nothing more (with ``reseed_on_change``: until another region is located); when no
+    localizer has located a region on that cycle it retries on the next cycles (logging a
+    warning once) until one is.
     """
 
     def __init__(self, options: SeedOptions, context: SetupContext) -> None:
@@ -175,6 +182,7 @@ class SeedBehaviour:
         self._log = context.log
         self._done = False
         self._warned = False
+        self._region_id: str | None = None
         #: ``(cycle, region id, seeded localizer names)`` of every seeding, in order.
         self.seedings: list[tuple[int, str, tuple[str, ...]]] = []
 
@@ -183,9 +191,10 @@ class SeedBehaviour:
         if "seed" not in actions:
             self._done = False
             self._warned = False
+            self._region_id = None
             return
         _choice("seed", actions["seed"], SEED_MODES)
-        if self._done:
+        if self._done and not self.options.reseed_on_change:
             return
         if not isinstance(control, RegionControl):
             raise PluginError(
@@ -195,6 +204,8 @@ class SeedBehaviour:
         regions = control.located_regions()
         name = self.options.localizer
         region = regions.get(name) if name is not None else next(iter(regions.values()), None)
+        if self._done and (region is None or region.id == self._region_id):
+            return  # reseed_on_change: still the seeded region, or none located this cycle
         if region is None:
             if not self._warned:
                 self._log.warning(
@@ -205,6 +216,7 @@ class SeedBehaviour:
             return
         seeded = control.seed_in_region(region)
         self._done = True
+        self._region_id = region.id
         self.seedings.append((control.cycle, region.id, seeded))
         self._log.info("seed: %s seeded inside %s", ", ".join(seeded) or "nothing", region.id)
 

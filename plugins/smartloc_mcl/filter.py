@@ -119,6 +119,8 @@ class MonteCarloLocalizer:
         # ``samples: global`` request (the start marking is "not yet localized" before any scan
         # was judged); from its first update on, every request is followed.
         self._hold_global = options.initial_pose is not None
+        # The seeded region (polygon) global-mode injection favours, see seed_in_region.
+        self._region: FloatArray | None = None
         if options.initial_pose is not None:
             self.mode: SampleMode = "tracking"
             self.particles = self._around(
@@ -153,15 +155,31 @@ class MonteCarloLocalizer:
         """
         k = self.options.injection_candidates
         if k == 1 or self._last_scan is None or n == 0:
-            return self.uniform_samples(n)
-        candidates = self.uniform_samples(k * n)
+            return self._injection_pool(n)
+        candidates = self._injection_pool(k * n)
         z, angles, offset = self._last_scan
-        log_w = self.options.global_tempering * self._field_log_weights(
-            compose(candidates, offset), z, angles
-        )
+        log_w = self._tempering() * self._field_log_weights(compose(candidates, offset), z, angles)
         w = np.exp(log_w - log_w.max())
         picked = low_variance_resample(w / w.sum(), n, self.rng)
         return np.asarray(candidates[picked], dtype=np.float64)
+
+    def _tempering(self) -> float:
+        """Global-mode tempering factor: the seeded one while a seeded region is held."""
+        o = self.options
+        if self._region is not None and o.seeded_tempering is not None:
+            return o.seeded_tempering
+        return o.global_tempering
+
+    def _injection_pool(self, n: int) -> FloatArray:
+        """``n`` uniform poses: over the map, or the seeded share inside the seeded region."""
+        share = self.options.seeded_injection_share
+        if self._region is None or n == 0 or share == 0.0:
+            return self.uniform_samples(n)
+        inside = round(share * n)
+        parts = [self.uniform_samples(n - inside)] if inside < n else []
+        if inside:
+            parts.append(uniform_in_polygon(self._region, inside, self.rng, self.grid))
+        return np.vstack(parts)
 
     def _around(self, pose: FloatArray, std: FloatArray, n: int) -> FloatArray:
         out = pose[None, :] + self.rng.normal(0.0, 1.0, (n, 3)) * std[None, :]
@@ -205,7 +223,7 @@ class MonteCarloLocalizer:
             keep = np.isfinite(z) & (z > 0) & (z < o.likelihood_field.max_range)
             mean_lik = float(np.mean(np.exp(log_w / max(1, int(keep.sum())))))
             if self.mode == "global":
-                log_w = o.global_tempering * log_w
+                log_w = self._tempering() * log_w
             zhat = None
         else:
             zhat = self.raycaster.ranges(laser_poses, angles, max_range)
@@ -494,6 +512,8 @@ class MonteCarloLocalizer:
         self._refined = None
         o = self.options
         self.mode = mode
+        if mode == "tracking":
+            self._region = None  # a later global regime searches the whole map again
         n = len(self.particles)
         if mode == "global" and n < o.global_samples:
             extra = self.injected_samples(o.global_samples - n)
@@ -513,6 +533,7 @@ class MonteCarloLocalizer:
         """Restart tracking around a known pose with the given covariance."""
         std = np.sqrt(np.clip(np.diag(np.asarray(covariance, dtype=np.float64)), 1e-8, None))
         self.mode = "tracking"
+        self._region = None
         self._posterior = None
         self._refined = None
         self.particles = self._around(
@@ -525,12 +546,16 @@ class MonteCarloLocalizer:
 
         The sample count is that of the current regime (``global_samples`` or
         ``tracking_samples``); the regime itself is kept, and so is a start at a known pose
-        no longer held (the net asked for this belief explicitly).
+        no longer held (the net asked for this belief explicitly). With
+        ``seeded_injection_share`` > 0 the region also stays the favoured search space of
+        global-mode injection until the filter next switches to tracking.
         """
         o = self.options
         n = o.global_samples if self.mode == "global" else o.tracking_samples
         self.particles = uniform_in_polygon(region.polygon, n, self.rng, self.grid)
         self.weights = np.full(n, 1.0 / n)
+        if o.seeded_injection_share > 0.0:
+            self._region = np.asarray(region.polygon, dtype=np.float64)
         self._posterior = None
         self._refined = None
         self._hold_global = False

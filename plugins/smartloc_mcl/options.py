@@ -98,6 +98,15 @@ class MclOptions(BaseModel):
         "(1 = off), so one scan cannot collapse the samples onto a look-alike place; the "
         "belief narrows only as consecutive scans agree [G].",
     )
+    seeded_tempering: float | None = Field(
+        None,
+        gt=0,
+        le=1,
+        description="Likelihood field, global mode while a seeded region is held (see "
+        "seeded_injection_share): the tempering factor instead of global_tempering, since a "
+        "subdivision holds fewer look-alike places than the whole map; None = "
+        "global_tempering [G].",
+    )
     motion: MotionNoise = Field(default_factory=MotionNoise)
     resample_threshold: float = Field(
         0.5, gt=0, le=1, description="Resample when ESS < threshold x N (fraction) [R]."
@@ -145,6 +154,16 @@ class MclOptions(BaseModel):
         description="v(s) in m² below which a global belief that fails the reliability test "
         "is doubted: the monitors' v threshold doubts only converged beliefs, a value above the "
         "map's uniform spread every belief that fails the test (sensor resetting) [G].",
+    )
+    seeded_injection_share: float = Field(
+        0.0,
+        ge=0,
+        le=1,
+        description="After a region seeding (the net's seed action), the share of the samples "
+        "injected in global mode that are drawn inside the seeded region instead of over the "
+        "whole map, until the filter next switches to tracking; the rest keeps searching the "
+        "whole map, so a wrong region costs time, not the robot; 0 = the whole map (seeding "
+        "only places the samples once) [G].",
     )
     injection_candidates: int = Field(
         1,

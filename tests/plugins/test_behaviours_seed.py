@@ -143,3 +143,21 @@ def test_bad_value_and_plain_control_are_clear_errors() -> None:
 
     with pytest.raises(PluginError, match="RegionControl"):
         behaviour.apply(ACT, Plain())  # type: ignore[arg-type]
+
+
+def test_reseed_on_change_seeds_again_only_when_another_region_is_located() -> None:
+    control = _Control(regions={"lem": Region("a", ROOM_A)})
+    behaviour = SeedBehaviour(SeedOptions(reseed_on_change=True), _ctx())
+    behaviour.apply(ACT, control)
+    behaviour.apply(ACT, control)  # the same region: nothing
+    control.regions = {}
+    behaviour.apply(ACT, control)  # none located this cycle: the seeding stands
+    assert control.seeded == ["a"]
+    control.regions = {"lem": Region("b", ROOM_B)}
+    behaviour.apply(ACT, control)
+    behaviour.apply(ACT, control)
+    assert control.seeded == ["a", "b"]
+    control.regions = {"lem": Region("a", ROOM_A)}
+    behaviour.apply(ACT, control)
+    assert control.seeded == ["a", "b", "a"]
+    assert [s[1] for s in behaviour.seedings] == ["a", "b", "a"]

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from smartloc.errors import PluginError
 from smartloc.hookspecs import Region, RegionSeedable, SetupContext
 from smartloc.maps.grid import OccupancyGrid
+from smartloc.se2 import Pose2D
 from smartloc.sim.geometry import point_in_polygon
 from smartloc_mcl import MclOptions, MonteCarloLocalizer
 from smartloc_mcl.region import uniform_in_polygon
@@ -110,3 +111,54 @@ def test_mcl_seed_in_region_keeps_the_regime_count_and_puts_every_sample_inside(
     assert est.samples is not None and point_in_polygon(est.samples[:, :2], L_SHAPE).all()
     mcl.set_sample_mode("tracking")
     assert mcl.seed_in_region(Region("office_3", L_SHAPE)) == 150
+
+
+def test_seeded_injection_share_draws_that_share_of_global_injection_inside_the_region() -> None:
+    grid = _room()
+    opts = MclOptions(
+        global_samples=4000,
+        tracking_samples=150,
+        sensor_model="likelihood_field",
+        global_injection=0.5,
+        seeded_injection_share=0.75,
+    )
+    mcl = MonteCarloLocalizer(opts, SetupContext(rng=np.random.default_rng(3), world_map=grid))
+    mcl.seed_in_region(Region("office_3", L_SHAPE))
+    pool = mcl.injected_samples(4000)
+    inside = point_in_polygon(pool[:, :2], L_SHAPE).mean()
+    # 75 % drawn inside, the other 25 % over the whole free map (of which the L is a part)
+    area_share = point_in_polygon(mcl.uniform_samples(20000)[:, :2], L_SHAPE).mean()
+    assert inside == pytest.approx(0.75 + 0.25 * area_share, abs=0.03)
+    # switching to tracking forgets the region: a later global regime searches the whole map
+    mcl.set_sample_mode("tracking")
+    mcl.set_sample_mode("global")
+    assert point_in_polygon(mcl.injected_samples(4000)[:, :2], L_SHAPE).mean() == pytest.approx(
+        area_share, abs=0.03
+    )
+
+
+def test_without_seeded_injection_share_injection_ignores_the_seeded_region() -> None:
+    grid = _room()
+    opts = MclOptions(global_samples=4000, tracking_samples=150)
+    mcl = MonteCarloLocalizer(opts, SetupContext(rng=np.random.default_rng(4), world_map=grid))
+    mcl.seed_in_region(Region("office_3", L_SHAPE))
+    area_share = point_in_polygon(mcl.uniform_samples(20000)[:, :2], L_SHAPE).mean()
+    inside = point_in_polygon(mcl.injected_samples(4000)[:, :2], L_SHAPE).mean()
+    assert inside == pytest.approx(area_share, abs=0.03)
+
+
+def test_seeded_tempering_replaces_global_tempering_only_while_a_region_is_held() -> None:
+    grid = _room()
+    opts = MclOptions(
+        global_samples=500,
+        sensor_model="likelihood_field",
+        global_tempering=0.2,
+        seeded_injection_share=0.5,
+        seeded_tempering=0.9,
+    )
+    mcl = MonteCarloLocalizer(opts, SetupContext(rng=np.random.default_rng(5), world_map=grid))
+    assert mcl._tempering() == 0.2
+    mcl.seed_in_region(Region("office_3", L_SHAPE))
+    assert mcl._tempering() == 0.9
+    mcl.anchor(Pose2D(2.0, 2.0, 0.0), np.diag([0.01, 0.01, 0.01]))
+    assert mcl._tempering() == 0.2
