@@ -50,7 +50,8 @@ def plugins(fmt: str) -> None:
     console = out_console()
     table = Table(title=f"{len(infos)} smartloc plugins")
     for col in ("plugin", "distribution", "hooks", "provides"):
-        table.add_column(col)
+        # hook names stay whole in a narrow terminal; the other columns fold
+        table.add_column(col, no_wrap=col == "hooks", overflow="fold")
     for info in infos:
         provides = []
         for kind, names in (
