@@ -12,6 +12,7 @@ from typing import Any, TypeVar, cast
 
 import click
 from rich.console import Console
+from rich.text import Text
 
 from smartloc.errors import FileAccessError, InputFileError, SmartlocError, UserError
 
@@ -38,12 +39,13 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 def out_console() -> Console:
     """A rich console on standard output (made per call so tests can capture output)."""
-    return Console(file=sys.stdout, highlight=False, soft_wrap=True)
+    # emoji=False: a location such as "net.yaml:100:8" must not print as "net.yaml💯8"
+    return Console(file=sys.stdout, highlight=False, soft_wrap=True, emoji=False)
 
 
 def err_console() -> Console:
     """A rich console on standard error."""
-    return Console(file=sys.stderr, highlight=False, soft_wrap=True)
+    return Console(file=sys.stderr, highlight=False, soft_wrap=True, emoji=False)
 
 
 #: Key in ``click.Context.meta`` (shared by a whole command chain) of the chosen format.
@@ -119,12 +121,13 @@ def report_user_error(exc: UserError, *, as_json: bool = False) -> None:
         sys.stdout.write(json.dumps(payload, indent=2) + "\n")
         return
     console = err_console()
+    # the messages are plain text: "[x m, y m]" or "EX[LocSucc]" must not be read as markup
     if isinstance(exc, InputFileError):
-        console.print(f"[bold red]error:[/] {exc.summary}", markup=True)
+        console.print(Text.assemble(("error:", "bold red"), f" {exc.summary}"))
         for d in exc.diagnostics:
             console.print(f"  {d.format()}", markup=False)
     else:
-        console.print(f"[bold red]error:[/] {exc}", markup=True)
+        console.print(Text.assemble(("error:", "bold red"), f" {exc}"))
 
 
 #: Key in ``click.Context.meta``: the command line holds ``--format json`` (seen before parsing).
