@@ -390,12 +390,29 @@ def resolve_config(
 
     net, net_path = _load_net(config, base_dir, doc)
     handled = {a for b in behaviours for a in b.provided.spec.actions}
+    known = sorted(handled | {a for p in registry.behaviours.values() for a in p.spec.actions})
+    unknown: list[Diagnostic] = []  # action names no installed behaviour knows: in the net
     for place, acts in net.actions.items():
         for action, value in acts.items():
             if action not in handled:
                 providers = sorted(
                     name for name, p in registry.behaviours.items() if action in p.spec.actions
                 )
+                if not providers:
+                    close = difflib.get_close_matches(action, known, n=1)
+                    unknown.append(
+                        Diagnostic(
+                            message=f"action {action!r} is not carried out by any installed"
+                            " behaviour",
+                            file=str(net_path),
+                            path=("actions", place, action),
+                            element=place,
+                            hint=(f"did you mean {close[0]!r}? " if close else "")
+                            + f"known actions: {', '.join(known)} (or install a plugin whose"
+                            " behaviour handles it)",
+                        )
+                    )
+                    continue
                 diags.append(
                     Diagnostic(
                         message=f"the net's place {place} has action {action!r} but no"
@@ -417,8 +434,11 @@ def resolve_config(
                         hint="add `- plugin: dead_reckoning` or set pose_sources.odometry",
                     )
                 )
-    if diags:
-        raise ConfigError([doc.located(d, at_key=True) for d in diags])
+    if unknown and net_path.suffix.lower() in (".yaml", ".yml"):
+        net_doc = load_yaml(net_path, error_cls=ConfigError)
+        unknown = [net_doc.located(d, at_key=True) for d in unknown]
+    if diags or unknown:
+        raise ConfigError([*unknown, *(doc.located(d, at_key=True) for d in diags)])
     bad_values = _check_action_values(net, net_path, behaviours)
     if bad_values:
         raise ConfigError(bad_values)
