@@ -45,7 +45,7 @@ def lem() -> None:
 @click.option("--spacing", "spacing_m", type=click.FloatRange(min=0, min_open=True),
               default=0.3, show_default=True,
               help="Viewpoint grid pitch for --source viewpoints, metres [G].")  # fmt: skip
-@click.option("--overwrite", is_flag=True, help="Replace an existing file.")
+@click.option("--overwrite", "--force", "overwrite", is_flag=True, help="Replace an existing file.")
 @click.option("--no-cache", is_flag=True,
               help="Build even when the LEM set cache holds the set, and do not cache it "
                    "(the cache: docs/lem.md).")  # fmt: skip
@@ -212,7 +212,9 @@ def _draw(lemset: Any, output: Path, template: str | None) -> None:
               help="Image to write (.png, .svg or .pdf).")  # fmt: skip
 @click.option("--template", "template", default=None, metavar="ID",
               help="Also show this subdivision's TLEM in the background template.")  # fmt: skip
-@click.option("--overwrite", is_flag=True, help="Replace the image if it exists.")
+@click.option(
+    "--overwrite", "--force", "overwrite", is_flag=True, help="Replace the image if it exists."
+)
 @format_option
 def render(lemset_path: Path, out: Path, template: str | None, overwrite: bool, fmt: str) -> None:
     """Draw a LEM set like the paper's Fig. 2: every subdivision's circles and connections.

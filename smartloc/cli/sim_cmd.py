@@ -69,7 +69,13 @@ def _kidnap(text: str) -> KidnapEvent:
 @click.option("--kidnap", "kidnaps", multiple=True, metavar="T:X,Y,DEG",
               help="Scenario: carry the robot to (X, Y, DEG) at T s.")  # fmt: skip
 @click.option("--no-world-events", is_flag=True, help="Drop the world file's own events.")
-@click.option("--overwrite", is_flag=True, help="Replace the files of an earlier run in --out.")
+@click.option(
+    "--overwrite",
+    "--force",
+    "overwrite",
+    is_flag=True,
+    help="Replace the files of an earlier run in --out.",
+)
 @click.option(
     "--out",
     "out_dir",

@@ -135,7 +135,9 @@ def check(world_name: str, fmt: str) -> None:
     show_default=True,
     help="With --at: the robot's motion mode.",
 )
-@click.option("--overwrite", is_flag=True, help="Replace OUTPUT if it exists.")
+@click.option(
+    "--overwrite", "--force", "overwrite", is_flag=True, help="Replace OUTPUT if it exists."
+)
 @format_option
 def render(
     world_name: str,
@@ -231,7 +233,7 @@ def _snapshot(
 )
 @click.option("--resolution", type=click.FloatRange(min=0, min_open=True), default=None,
               help="Cell size, metres (default: the world's grid_resolution_m).")  # fmt: skip
-@click.option("--overwrite", is_flag=True, help="Replace existing files.")
+@click.option("--overwrite", "--force", "overwrite", is_flag=True, help="Replace existing files.")
 @format_option
 def map_cmd(
     world_name: str, output: Path, resolution: float | None, overwrite: bool, fmt: str
