@@ -148,7 +148,9 @@ def replay(
     except ValidationError as exc:  # pragma: no cover - click validated every value
         raise UserError(str(exc)) from None
     if fmt == "text":
-        with Progress(console=err_console(), transient=True) as progress:
+        err = err_console()
+        # no bar, and no blank line left behind, when standard error is not a terminal
+        with Progress(console=err, transient=True, disable=not err.is_terminal) as progress:
             task = progress.add_task("scans", total=max_scans)
             result = run_replay(
                 options, out=out_dir, overwrite=force, on_cycle=lambda r: progress.advance(task)

@@ -76,7 +76,8 @@ def run(
 
     try:
         if fmt == "text":
-            with Progress(console=err, transient=True) as progress:
+            # no bar, and no blank line left behind, when standard error is not a terminal
+            with Progress(console=err, transient=True, disable=not err.is_terminal) as progress:
                 task = progress.add_task("cycles", total=steps)
 
                 def on_cycle(record: Any) -> None:

@@ -145,7 +145,9 @@ def sim(
 
         from smartloc.cli._common import err_console
 
-        with Progress(console=err_console(), transient=True) as progress:
+        err = err_console()
+        # no bar, and no blank line left behind, when standard error is not a terminal
+        with Progress(console=err, transient=True, disable=not err.is_terminal) as progress:
             task = progress.add_task(f"simulating {world.name}", total=steps)
             summary = write_simulation(
                 simulator,
