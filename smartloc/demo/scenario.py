@@ -158,6 +158,16 @@ def load_scenario(path: str | Path, world: SimWorld | None = None) -> DemoScenar
         ConfigError: Every problem found, located in the file.
     """
     doc: LocatedYaml = load_yaml(Path(path), error_cls=ConfigError)
+    data = doc.data
+    if isinstance(data, dict) and "cycles" in data and "duration_s" not in data:
+        raise ConfigError.single(
+            "this is a net scenario (cycles of events and expected markings, for `smartloc net"
+            " run --scenario`), not a demo scenario",
+            file=str(path),
+            line=1,
+            hint="a demo scenario has duration_s, crowds and kidnaps; see docs/demo.md,"
+            " 'The scenario file'",
+        )
     scenario = validate_located(DemoScenario, doc, error_cls=ConfigError)
     if world is not None:
         diags: Iterable[Diagnostic] = scenario_world_diagnostics(scenario, world)

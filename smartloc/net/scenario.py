@@ -308,11 +308,21 @@ def load_scenario(path: str | Path, *, net: Net | None = None) -> Scenario:
     Raises:
         ConfigError: The file is unreadable or invalid; each problem has its line and column.
     """
-    from smartloc.yamlfile import load_model
+    from smartloc.yamlfile import load_yaml, validate_located
 
     p = Path(path)
-    scn = load_model(
-        Scenario, p, error_cls=ConfigError, checks=_name_checks(net) if net is not None else None
+    doc = load_yaml(p, error_cls=ConfigError, defer_duplicates=True)
+    if isinstance(doc.data, dict) and "duration_s" in doc.data and "cycles" not in doc.data:
+        raise ConfigError.single(
+            "this is a demo scenario (crowds and kidnappings in simulated time, for `smartloc"
+            " demo --scenario`), not a net scenario",
+            file=str(p),
+            line=1,
+            hint="a net scenario lists cycles of events with the markings expected; see"
+            " docs/engine.md, 'Scenario files'",
+        )
+    scn = validate_located(
+        Scenario, doc, error_cls=ConfigError, checks=_name_checks(net) if net is not None else None
     )
     if not scn.name:
         scn = scn.model_copy(update={"name": p.stem})
