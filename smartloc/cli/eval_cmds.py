@@ -89,14 +89,23 @@ def ate(trajectory: Path, reference: Path, align: bool, tolerance: float, fmt: s
     from smartloc.eval.ate import absolute_trajectory_error
     from smartloc.io.tum import read_tum
 
-    result = absolute_trajectory_error(
-        read_tum(trajectory), read_tum(reference), align=align, tolerance=tolerance
-    )
+    estimate, ref = read_tum(trajectory), read_tum(reference)
+    result = absolute_trajectory_error(estimate, ref, align=align, tolerance=tolerance)
     if fmt == "json":
         emit_json(result.to_dict())
         return
-    out_console().print(
+    console = out_console()
+    console.print(
         f"ATE over {result.poses_used} poses: RMSE {result.rmse_m:.4f} m, median "
         f"{result.median_m:.4f} m, max {result.max_m:.4f} m, heading RMSE "
         f"{result.heading_rmse_deg:.2f}°" + (" (aligned)" if align else "")
     )
+    if not align:
+        aligned = absolute_trajectory_error(estimate, ref, align=True, tolerance=tolerance)
+        # most of the error is one rigid motion: two frames (a map built from odometry starts
+        # at the log's first odometry pose, not in the reference's map frame)
+        if aligned.rmse_m < 0.5 * result.rmse_m and result.rmse_m - aligned.rmse_m >= 0.5:
+            console.print(
+                f"note: moved rigidly onto the reference the RMSE is {aligned.rmse_m:.4f} m;"
+                " the two trajectories may be in different frames (add --align)"
+            )
