@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import itertools
+import math
 import textwrap
 from pathlib import Path
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from smartloc.hookspecs import SetupContext
 from smartloc.registry import build_registry
@@ -131,3 +134,36 @@ def test_source_options_carry_scenario_events() -> None:
     frames = list(source.frames())
     assert frames[-1].truth is not None and frames[-1].truth.x > 29.0
     assert source.simulator.kidnaps == 1
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    laser_hz=st.integers(1, 40),
+    sonar_hz=st.integers(1, 60),
+    seed=st.integers(0, 2**16),
+)
+def test_scan_frames_pass_on_every_ring_whatever_the_rates(
+    laser_hz: int, sonar_hz: int, seed: int
+) -> None:
+    """Property: the rings of the scan frames are exactly the event stream's, in order, each
+    in the frame ending its interval (previous scan, this scan]."""
+    from smartloc.sim.sensors import LaserOptions, SonarOptions
+    from smartloc.sim.simulator import SimOptions, Simulator
+    from smartloc.sim.world import load_world
+
+    world = load_world("corridor")
+    opts = SimOptions(laser=LaserOptions(rate_hz=laser_hz), sonar=SonarOptions(rate_hz=sonar_hz))
+    frames = 12
+    scans = list(SimulatorSource(Simulator(world, opts, seed=seed), "scan", frames).frames())
+    # the reference: the same simulation stepped event by event up to the last scan frame
+    sim = Simulator(world, opts, seed=seed)
+    stream = []
+    while (event := sim.step()).time <= scans[-1].time + 1e-9:
+        stream.extend(event.sonar)
+    carried = [r for f in scans for r in f.sonar]
+    assert [r.timestamp for r in carried] == [r.timestamp for r in stream]
+    assert all(a.odometry == b.odometry for a, b in zip(carried, stream, strict=True))
+    previous = -math.inf
+    for f in scans:
+        assert all(previous < r.timestamp <= f.time for r in f.sonar)
+        previous = f.time
