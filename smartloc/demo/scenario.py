@@ -31,6 +31,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.errors import ConfigError, Diagnostic
+from smartloc.filekinds import other_kind
 from smartloc.sim.geometry import point_in_polygon
 from smartloc.sim.world import CrowdEvent, KidnapEvent, SimWorld, build_world
 from smartloc.yamlfile import LocatedYaml, load_yaml, validate_located
@@ -158,17 +159,13 @@ def load_scenario(path: str | Path, world: SimWorld | None = None) -> DemoScenar
         ConfigError: Every problem found, located in the file.
     """
     doc: LocatedYaml = load_yaml(Path(path), error_cls=ConfigError)
-    data = doc.data
-    if isinstance(data, dict) and "cycles" in data and "duration_s" not in data:
-        raise ConfigError.single(
-            "this is a net scenario (cycles of events and expected markings, for `smartloc net"
-            " run --scenario`), not a demo scenario",
-            file=str(path),
-            line=1,
-            hint="a demo scenario has duration_s, crowds and kidnaps; see docs/demo.md,"
-            " 'The scenario file'",
-        )
-    scenario = validate_located(DemoScenario, doc, error_cls=ConfigError)
+    try:
+        scenario = validate_located(DemoScenario, doc, error_cls=ConfigError)
+    except ConfigError as exc:  # a net scenario, a net, a config: the first line says so
+        wrong_kind = other_kind(doc.data, "demo scenario", file=str(path))
+        if wrong_kind is None:
+            raise
+        raise ConfigError([wrong_kind, *exc.diagnostics]) from None
     if world is not None:
         diags: Iterable[Diagnostic] = scenario_world_diagnostics(scenario, world)
         located = [doc.located(d, at_key=True) for d in diags]

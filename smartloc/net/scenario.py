@@ -33,6 +33,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from smartloc.errors import ConfigError, Diagnostic
+from smartloc.filekinds import other_kind
 from smartloc.net.compiled import CompiledNet, compile_net
 from smartloc.net.engine import (
     DEFAULT_CLOSURE_BOUND,
@@ -312,18 +313,18 @@ def load_scenario(path: str | Path, *, net: Net | None = None) -> Scenario:
 
     p = Path(path)
     doc = load_yaml(p, error_cls=ConfigError, defer_duplicates=True)
-    if isinstance(doc.data, dict) and "duration_s" in doc.data and "cycles" not in doc.data:
-        raise ConfigError.single(
-            "this is a demo scenario (crowds and kidnappings in simulated time, for `smartloc"
-            " demo --scenario`), not a net scenario",
-            file=str(p),
-            line=1,
-            hint="a net scenario lists cycles of events with the markings expected; see"
-            " docs/engine.md, 'Scenario files'",
+    try:
+        scn = validate_located(
+            Scenario,
+            doc,
+            error_cls=ConfigError,
+            checks=_name_checks(net) if net is not None else None,
         )
-    scn = validate_located(
-        Scenario, doc, error_cls=ConfigError, checks=_name_checks(net) if net is not None else None
-    )
+    except ConfigError as exc:  # a demo scenario, a net, a config: the first line says so
+        wrong_kind = other_kind(doc.data, "net scenario", file=str(p))
+        if wrong_kind is None:
+            raise
+        raise ConfigError([wrong_kind, *exc.diagnostics]) from None
     if not scn.name:
         scn = scn.model_copy(update={"name": p.stem})
     return scn

@@ -24,6 +24,7 @@ import yaml
 from pydantic import TypeAdapter, ValidationError
 
 from smartloc.errors import Diagnostic, NetFileError
+from smartloc.filekinds import other_kind
 from smartloc.net.model import ARC_KINDS, ActionValue, Net, Place, Property, Transition
 from smartloc.net.validate import check_net
 from smartloc.yamlfile import LocatedYaml, load_yaml, sort_diagnostics, validation_diagnostics
@@ -142,7 +143,11 @@ def _net_from_document(doc: LocatedYaml, *, closure_checks: bool) -> Net:
     try:
         net = Net.model_validate(doc.data)
     except ValidationError as exc:
+        # a robot config, a scenario, ...: the first problem says so (line 1)
+        wrong_kind = other_kind(doc.data, "behaviour net", file=doc.filename)
         found = [*doc.duplicates, *validation_diagnostics(exc, doc, Net)]
+        if wrong_kind is not None:
+            found.append(wrong_kind)
         found += [
             doc.located(d, at_key=True)
             for d in _partial_checks(doc.data, closure_checks=closure_checks)

@@ -38,6 +38,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from smartloc.errors import ConfigError, Diagnostic, NetFileError
+from smartloc.filekinds import other_kind
 from smartloc.net.io import load_net
 from smartloc.net.model import Net
 from smartloc.registry import Provided, Registry
@@ -312,7 +313,13 @@ def resolve_config(
         ConfigError: Every problem found, located.
         NetFileError: The net the config names is invalid.
     """
-    config = validate_located(RobotConfig, doc, error_cls=ConfigError)
+    try:
+        config = validate_located(RobotConfig, doc, error_cls=ConfigError)
+    except ConfigError as exc:  # a net or a scenario given as the config: the first line says so
+        wrong_kind = other_kind(doc.data, "robot config", file=doc.filename)
+        if wrong_kind is None:
+            raise
+        raise ConfigError([wrong_kind, *exc.diagnostics]) from None
     base_dir = path.parent if path is not None else Path.cwd()
     diags: list[Diagnostic] = []
     warnings: list[str] = []

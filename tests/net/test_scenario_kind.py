@@ -21,20 +21,23 @@ DEMO_SCENARIO = REPO / "smartloc" / "demo" / "exhibition_hall.scenario.yaml"
 def test_a_net_scenario_given_to_the_demo() -> None:
     with pytest.raises(ConfigError) as info:
         load_demo_scenario(NET_SCENARIO)
-    (d,) = info.value.diagnostics
+    d = info.value.diagnostics[0]  # first; the ordinary key problems follow
     assert (d.file, d.line) == (str(NET_SCENARIO), 1)
-    assert d.message.startswith("this is a net scenario (cycles of events")
-    assert "smartloc net run --scenario" in d.message
-    assert "docs/demo.md" in d.hint
+    assert d.message == (
+        "this is a net scenario (read by `smartloc net run --scenario`), not a demo scenario"
+    )
+    assert d.hint == "give a demo scenario here; see docs/demo.md, 'The scenario file'"
 
 
 def test_a_demo_scenario_given_to_net_run() -> None:
     with pytest.raises(ConfigError) as info:
         load_net_scenario(DEMO_SCENARIO)
-    (d,) = info.value.diagnostics
+    d = info.value.diagnostics[0]
     assert (d.file, d.line) == (str(DEMO_SCENARIO), 1)
-    assert d.message.startswith("this is a demo scenario (crowds and kidnappings")
-    assert "docs/engine.md" in d.hint
+    assert d.message == (
+        "this is a demo scenario (read by `smartloc demo --scenario`), not a net scenario"
+    )
+    assert d.hint == "give a net scenario here; see docs/engine.md, 'Scenario files'"
 
 
 def test_each_loader_still_reads_its_own_kind() -> None:
