@@ -30,6 +30,7 @@ import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.errors import ConfigError, PluginError
+from smartloc.filekinds import other_kind
 from smartloc.hookspecs import (
     Estimate,
     LocalizerSpec,
@@ -41,7 +42,7 @@ from smartloc.hookspecs import (
 from smartloc.io.records import LaserScan
 from smartloc.se2 import Pose2D, compose
 from smartloc.sources import Frame, InputSource, RecordedSource
-from smartloc.yamlfile import load_model
+from smartloc.yamlfile import load_yaml, validate_located
 
 __all__ = [
     "FiguresFile",
@@ -86,7 +87,14 @@ def load_figures(path: Path) -> FiguresFile:
     Raises:
         ConfigError: The file is missing or invalid (located).
     """
-    return load_model(FiguresFile, path, error_cls=ConfigError)
+    doc = load_yaml(path, error_cls=ConfigError, defer_duplicates=True)
+    try:
+        return validate_located(FiguresFile, doc, error_cls=ConfigError)
+    except ConfigError as exc:  # a net, a config, a scenario: the first problem says so
+        wrong_kind = other_kind(doc.data, "figures file", file=str(path))
+        if wrong_kind is None:
+            raise
+        raise ConfigError([wrong_kind, *exc.diagnostics]) from None
 
 
 class ReplayFiguresOptions(BaseModel):

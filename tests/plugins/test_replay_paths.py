@@ -56,3 +56,14 @@ def test_a_broken_figures_file_keeps_its_located_problems_in_the_cli(tmp_path: P
     assert lines[1].startswith(f"  {figures}:3:")
     assert "cycles[0].figures.reliability" in lines[1]
     assert "ConfigError" not in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_net_given_as_the_figures_file_says_so_first(tmp_path: Path) -> None:
+    from smartloc_replay import load_figures
+
+    net = REPO / "nets" / "smart_localization.yaml"
+    with pytest.raises(ConfigError) as info:
+        load_figures(net)
+    first = info.value.diagnostics[0]
+    assert first.line == 1 and first.message.startswith("this is a behaviour net (read by")
+    assert first.hint == "give a figures file here; see docs/plugins.md, 'replay'"
