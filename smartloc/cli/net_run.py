@@ -29,7 +29,7 @@ def parse_event_cycles(text: str) -> list[list[str]]:
         The cycles; a trailing ``;`` is allowed.
 
     Raises:
-        UserError: An empty cycle or an empty event name.
+        UserError: An empty cycle, an empty event name, or a name with a space in it.
     """
     parts = text.split(";")
     if parts and not parts[-1].strip() and len(parts) > 1:
@@ -44,6 +44,13 @@ def parse_event_cycles(text: str) -> list[list[str]]:
             )
         if any(not e for e in events):
             raise UserError(f"--events: cycle {i} ({part.strip()!r}) has an empty event name")
+        spaced = next((e for e in events if len(e.split()) > 1), None)
+        if spaced is not None:
+            raise UserError(
+                f"--events: cycle {i}: {spaced!r} is not one event name (names are single"
+                " words); separate the events of a cycle with ',' and cycles with ';'"
+                f" (e.g. {','.join(spaced.split())!r})"
+            )
         cycles.append(events)
     return cycles
 
