@@ -52,6 +52,7 @@ __all__ = [
     "LEM_MONITORS",
     "command",
     "judge_pairs",
+    "lem_right_from",
     "run_lem_demo_bench",
     "with_prebuilt_lemset",
     "without_lem_stage",
@@ -179,6 +180,50 @@ def with_prebuilt_lemset(config: str | Path, registry: Any, folder: Path) -> Any
     return _derive(path, registry, edit)
 
 
+def lem_right_from(records: Any, subdivisions: Any) -> dict[str, Any]:
+    """When LEM's best subdivision held the robot, up to the first ``LocSucc``.
+
+    Where the time to absolute localization goes on the LEM side: the earliest cycle a
+    locate rule could have seeded the right subdivision and kept it. Only cycles after LEM's
+    first matching step count (``lem_stable_cycles`` of at least 1).
+
+    Args:
+        records: The run's cycle records (JSON form).
+        subdivisions: ``(id, (K, 2) polygon)`` of the world's subdivisions, in the LEM set's
+            order (``lem_best`` indexes them).
+
+    Returns:
+        ``first_step`` (cycle of LEM's first step), ``right_at_first_step``, and
+        ``right_from``: the first cycle of the streak of right best subdivisions that lasts
+        until the first ``LocSucc`` (or the run's end); ``None`` when the last step before it
+        was wrong.
+    """
+    from smartloc.demo.story import LemContext
+
+    context = LemContext(subdivisions=tuple(subdivisions), seedings=())
+    ids = [sid for sid, _ in subdivisions]
+    first_step: int | None = None
+    right_first: bool | None = None
+    right_from: int | None = None
+    for r in records:
+        if r.get("kind", "cycle") != "cycle":
+            continue
+        if "LocSucc" in r.get("events", ()):
+            break
+        figures = r.get("figures") or {}
+        if float(figures.get("lem_stable_cycles", 0.0)) < 1.0 or "lem_best" not in figures:
+            continue
+        j = int(figures["lem_best"])
+        right = 0 <= j < len(ids) and ids[j] == context.holding(r)
+        if first_step is None:
+            first_step, right_first = int(r["cycle"]), right
+        if not right:
+            right_from = None
+        elif right_from is None:
+            right_from = int(r["cycle"])
+    return {"first_step": first_step, "right_at_first_step": right_first, "right_from": right_from}
+
+
 def _median(values: list[float]) -> float | None:
     return float(statistics.median(values)) if values else None
 
@@ -200,6 +245,7 @@ def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
     m_lem, m_glob = _median(lem), _median(glob)
     ratio = None if m_lem is None or not m_glob else round(m_lem / m_glob, 3)
     located = [p["lem"]["located_right"] for p in pairs if p["lem"]["located_right"] is not None]
+    right_from = [p["lem"]["lem_best"]["right_from"] for p in pairs if "lem_best" in p["lem"]]
     seeded = [p["lem"]["seeded_right"] for p in pairs if p["lem"]["seeded_right"] is not None]
     return {
         "seeds": len(pairs),
@@ -218,6 +264,16 @@ def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
         "seeded_right": sum(seeded),
         "wrong_absolute_lem": sum(p["lem"]["wrong_absolute"] for p in pairs),
         "wrong_absolute_global": sum(p["global"]["wrong_absolute"] for p in pairs),
+        "lem_right_at_first_step": sum(
+            bool(p["lem"]["lem_best"]["right_at_first_step"])
+            for p in pairs
+            if "lem_best" in p["lem"]
+        ),
+        "median_lem_right_from": _median([float(c) for c in right_from if c is not None]),
+        "lem_right_before_global": sum(
+            c is not None and c < float(p["global"]["time_to_absolute"])
+            for p, c in zip([p for p in pairs if "lem_best" in p["lem"]], right_from, strict=True)
+        ),
     }
 
 
@@ -344,6 +400,9 @@ def _pair(
         result = run_demo(demo)
         row[name] = _variant(result, time.perf_counter() - t0)
         row["cycles"] = result.story.cycles
+        if name == "lem":
+            cells = tuple((c.id, c.polygon) for c in demo.world.cells)
+            row[name]["lem_best"] = lem_right_from(result.records, cells)
     return row
 
 
@@ -413,6 +472,12 @@ def command(
             f"located right {bar['located_right']} of {bar['located']}, seeded right"
             f" {bar['seeded_right']} of {bar['seeded']}; wrong absolute poses"
             f" {bar['wrong_absolute_lem']} with LEM, {bar['wrong_absolute_global']} without"
+        )
+        console.print(
+            f"LEM's best subdivision right at its first step in {bar['lem_right_at_first_step']}"
+            f" of {bar['seeds']}; right for good (until the first LocSucc) from a median cycle"
+            f" {bar['median_lem_right_from']}, before the run without LEM localized in"
+            f" {bar['lem_right_before_global']}"
         )
         console.print(f"{2 * bar['seeds']} runs in {result['results']['seconds']:.1f} s")
     if not bar["ok"]:

@@ -34,6 +34,8 @@ localizers:
       doubt_spread_m2: 1000.0        # at every update, however spread the belief (sensor resetting)
       doubt_at: best                 # judged at the best sample, not the mean of several modes
       injection_candidates: 5        # each injected sample: the best-fitting of 5 uniform draws
+      seeded_injection_share: 0.8    # once LEM seeded a subdivision, 80 % of the injected samples
+      seeded_tempering: 0.5          # are drawn inside it, weighted less tempered (0.5, not 0.2)
   - plugin: dead_reckoning
   - plugin: lem
     options:
@@ -61,4 +63,5 @@ behaviours:
     options: {speak: false}
   - plugin: samples
   - plugin: seed
+    options: {reseed_on_change: true}  # another located subdivision seeds again
 seed: 34                             # `smartloc demo --world office_floor` (docs/demo.md)

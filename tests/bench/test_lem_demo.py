@@ -14,6 +14,7 @@ from click.testing import CliRunner
 from smartloc.bench.lem_demo import (
     BAR_RATIO,
     judge_pairs,
+    lem_right_from,
     with_prebuilt_lemset,
     without_lem_stage,
 )
@@ -107,6 +108,7 @@ def test_tiny_run_gives_pure_json_with_both_variants(tmp_path: Path) -> None:
         assert 1 <= row["time_to_absolute"] <= 20
         assert row["censored"] == (row["first_right_absolute"] is None)
     assert "seeded_right" in pair["lem"] and "seeded_right" not in pair["global"]
+    assert set(pair["lem"]["lem_best"]) == {"first_step", "right_at_first_step", "right_from"}
     assert doc["results"]["lemset_build_seconds"] > 0
     bar = doc["results"]["bar"]
     assert bar["seeds"] == 1 and result.exit_code == (0 if bar["ok"] else 1)
@@ -132,3 +134,42 @@ def test_both_variants_run_identically_until_a_seeding(prebuilt: tuple[Any, Path
     for x, y in zip(a.records, b.records, strict=True):
         assert x["pose"] == y["pose"] and x["pose_source"] == y["pose_source"]
         assert x["inputs"]["truth"] == y["inputs"]["truth"]
+
+
+SQUARE_A = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+SQUARE_B = [[1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0]]
+
+
+def _record(cycle: int, x: float, best: int | None, events: tuple[str, ...] = ()) -> dict[str, Any]:
+    figures = {} if best is None else {"lem_best": float(best), "lem_stable_cycles": 1.0}
+    return {
+        "kind": "cycle",
+        "cycle": cycle,
+        "inputs": {"truth": [x, 0.5, 0.0]},
+        "figures": figures,
+        "events": list(events),
+    }
+
+
+def test_lem_right_from_is_the_right_streak_that_lasts_until_the_first_locsucc() -> None:
+    import numpy as np
+
+    cells = (("A", np.array(SQUARE_A)), ("B", np.array(SQUARE_B)))
+    records = [
+        _record(0, 0.5, None),  # before LEM's first step: ignored
+        _record(1, 0.5, 1),  # first step, wrong (robot in A, LEM says B)
+        _record(2, 0.5, 0),  # right from here...
+        _record(3, 1.5, 0),  # ...wrong again (robot moved into B)
+        _record(4, 1.5, 1),  # right, and stays right
+        _record(5, 1.5, 1),
+        _record(6, 1.5, 0, ("LocSucc",)),  # the first LocSucc ends the count
+        _record(7, 1.5, 0),
+    ]
+    got = lem_right_from(records, cells)
+    assert got == {"first_step": 1, "right_at_first_step": False, "right_from": 4}
+    assert lem_right_from(records[:4], cells)["right_from"] is None
+    assert lem_right_from(records[:1], cells) == {
+        "first_step": None,
+        "right_at_first_step": None,
+        "right_from": None,
+    }
