@@ -76,7 +76,7 @@ class LemLocalizerOptions(BaseModel):
         description=(
             "Instead of a LEM set file: a bundled world name or world file (relative to the"
             " config file) whose subdivisions are built at start-up, as 'smartloc lem build'"
-            " builds them (about a second for office_floor)."
+            " builds them (7-9 s CPU for office_floor; kept in the LEM set cache, see 'cache')."
         ),
     )
     build_seed: int = Field(
