@@ -5,7 +5,7 @@ the seed, the start-up marking and the transitions its closure fired), followed 
 cycle (``"kind": "cycle"``)::
 
     {"kind": "cycle", "cycle": 3, "time": 12.5,
-     "inputs": {"odometry": [x, y, th], "n_beams": 361, "n_valid": 355, "sonar": null,
+     "inputs": {"odometry": [x, y, th], "n_beams": 361, "n_valid": 355, "sonar": 2,
                 "truth": null},
      "updated": true, "update_next": true,
      "figures": {"v_s_mm2": 29988312.0, "reliability": 0.74, ...},
