@@ -58,6 +58,16 @@ def _print_report(report: NetReport, show_traces: bool) -> None:
         f"{g.states} {_noun(k, g.states)} ({k}{'' if g.complete else ', truncated'})"
         for k, g in report.graphs.items()
     )
+    if not report.properties:
+        console.print(
+            Text.assemble(
+                (report.file or report.net, "bold"),
+                ": no properties, nothing was checked (add a `properties:` block, see"
+                " docs/verification.md; `smartloc analyze` reports deadlocks, liveness and"
+                " bounds without one)",
+            )
+        )
+        return
     console.print(Text.assemble((report.file or report.net, "bold"), f": {sizes or 'no graph'}"))
     table = Table(show_edge=False, pad_edge=False, box=None)
     table.add_column("property")
