@@ -12,7 +12,7 @@ from smartloc.cli._common import emit_json, err_console, format_option, out_cons
 from smartloc.errors import Diagnostic, NetFileError, OutputFileError
 from smartloc.net.model import Net
 
-__all__ = ["convert"]
+__all__ = ["convert", "schema_header_path"]
 
 _FORMATS = {".yaml": "yaml", ".yml": "yaml", ".pnml": "pnml", ".xml": "pnml"}
 
@@ -43,11 +43,28 @@ def _read(
     return net, (doc.dialect, doc.dialect_name), list(doc.warnings)
 
 
-def _render(net: Net, fmt: str, dialect: str) -> str:
+def schema_header_path(target: Path) -> str | None:
+    """The editor header's path to the net JSON Schema, relative to the YAML file written.
+
+    A ``net.schema.json`` beside the target, else the ``docs/net.schema.json`` of the nearest
+    folder above it that has one (a smartloc checkout); ``None`` (no header) when there is
+    neither, rather than a path that points nowhere.
+    """
+    folder = target.resolve().parent
+    if (folder / "net.schema.json").is_file():
+        return "net.schema.json"
+    for above in (folder, *folder.parents):
+        schema = above / "docs" / "net.schema.json"
+        if schema.is_file():
+            return Path(os.path.relpath(schema, folder)).as_posix()
+    return None
+
+
+def _render(net: Net, fmt: str, dialect: str, target: Path) -> str:
     if fmt == "yaml":
         from smartloc.net.yaml_io import dump_net_yaml
 
-        return dump_net_yaml(net)
+        return dump_net_yaml(net, schema=schema_header_path(target))
     from smartloc.net.pnml import dump_pnml
 
     try:
@@ -127,7 +144,7 @@ def convert(
     if net_id is not None and source_fmt != "pnml":
         raise click.UsageError("--net-id applies to PNML input only")
     net, dialect, warnings = _read(source, source_fmt, not plain_pt, net_id)
-    text = _render(net, target_fmt, write_dialect)
+    text = _render(net, target_fmt, write_dialect, target)
     losses: list[str] = []
     if write_dialect == "pipe":
         from smartloc.net.pnml import pipe_losses
