@@ -145,6 +145,21 @@ def _hash_array(h: Any, label: str, array: npt.ArrayLike) -> None:
     h.update(a.tobytes())
 
 
+#: LemOptions fields added after the first cached sets: they enter the key only when they are
+#: not at their defaults, so the key of every earlier option set (the default one included)
+#: is unchanged (a default value builds exactly what was built before the field existed).
+_LATER_FIELDS = ("view_mounts", "view_headings")
+
+
+def _key_options(options: LemOptions) -> dict[str, Any]:
+    data = options.model_dump(mode="json")
+    defaults = LemOptions.model_fields
+    for name in _LATER_FIELDS:
+        if getattr(options, name) == defaults[name].default:
+            data.pop(name)
+    return data
+
+
 def lemset_key(geometry: MapGeometry, options: LemOptions, seed: int) -> str:
     """The cache key of the LEM set ``build_lemset(geometry, options, default_rng(seed))``.
 
@@ -154,14 +169,15 @@ def lemset_key(geometry: MapGeometry, options: LemOptions, seed: int) -> str:
         seed: The build's seed.
 
     Returns:
-        A SHA-256 hex digest over the geometry's arrays, the options' JSON, the seed, the
-        file format version and :data:`BUILDER_VERSION`.
+        A SHA-256 hex digest over the geometry's arrays, the options' JSON (the sweep's ring,
+        ``view_mounts`` and ``view_headings``, only when not at their defaults), the seed,
+        the file format version and :data:`BUILDER_VERSION`.
     """
     header = {
         "builder": BUILDER_VERSION,
         "format": FORMAT_VERSION,
         "seed": int(seed),
-        "options": options.model_dump(mode="json"),
+        "options": _key_options(options),
         "name": geometry.name,
         "cells": [str(cid) for cid, _ in geometry.cells],
         "solids": len(geometry.solids),

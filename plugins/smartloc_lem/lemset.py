@@ -39,6 +39,7 @@ import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from smartloc.errors import Diagnostic, LemSetFileError
+from smartloc.sim.sensors import SonarMount
 from smartloc_lem.orientation import OrientationOptions, evr_vectors
 from smartloc_lem.rpt import ring_profile
 from smartloc_lem.template import Features, TemplateOptions, centred_raster, rasterize
@@ -109,6 +110,23 @@ class LemOptions(BaseModel):
     view_specular_deg: float = Field(
         60.0, gt=0, le=90, description="Returns beyond this incidence are lost, degrees [G]."
     )
+    view_mounts: tuple[SonarMount, ...] | None = Field(
+        None,
+        description=(
+            "The sonar ring the viewpoint sweeps are drawn with: each sonar's mounting pose"
+            " {x_m, y_m, theta_deg} in the robot frame (as the simulator's sonar.mounts);"
+            " none: view_beams even beam directions from the robot's centre [G]."
+        ),
+    )
+    view_headings: int = Field(
+        24,
+        ge=1,
+        description=(
+            "With view_mounts: robot headings, evenly spread, whose sweeps of the ring are"
+            " pooled into a viewpoint's one template (an uneven ring is not"
+            " rotation-invariant) [G, measured: docs/lem.md]."
+        ),
+    )
     view_pooling: Literal["max", "mean"] = Field(
         "max",
         description="A subdivision's matching rate: best view, or mean over its views [G].",
@@ -119,6 +137,25 @@ class LemOptions(BaseModel):
         0.5, gt=0, description="Join scan neighbours closer than this, metres [G]."
     )
     orientation: OrientationOptions = Field(default_factory=OrientationOptions)
+
+    @field_validator("view_mounts")
+    @classmethod
+    def _some_mounts(cls, v: tuple[SonarMount, ...] | None) -> tuple[SonarMount, ...] | None:
+        if v is not None and not v:
+            raise ValueError(
+                "view_mounts lists no sonars; give at least one {x_m, y_m, theta_deg}, or"
+                " leave it out for the even ring at the robot's centre"
+            )
+        return v
+
+    def view_mount_poses(self) -> FloatArray | None:
+        """``(S, 3)`` the sweep's mounting poses (``x, y`` m, heading rad); ``None``: default."""
+        if self.view_mounts is None:
+            return None
+        return np.array(
+            [(m.x_m, m.y_m, math.radians(m.theta_deg)) for m in self.view_mounts],
+            dtype=np.float64,
+        )
 
     @field_validator("rotations")
     @classmethod

@@ -19,6 +19,7 @@ subdivision (its id and polygon), which the ``seed`` behaviour passes on to MCL.
 
 from __future__ import annotations
 
+import logging
 import math
 from collections import deque
 from pathlib import Path
@@ -28,6 +29,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from smartloc.errors import PluginError
 from smartloc.hookspecs import (
     CycleView,
     Estimate,
@@ -48,6 +50,7 @@ from smartloc_lem.bayes import (
 )
 from smartloc_lem.lemset import LemSet, load_lemset
 from smartloc_lem.match import match
+from smartloc_lem.views import describe_ring, ring_mismatch
 
 __all__ = [
     "LemLocalizer",
@@ -119,6 +122,22 @@ class LemLocalizerOptions(BaseModel):
     )
     use_orientation: bool = Field(True, description="Use p_dir in Eq. (8).")
     bayes: BayesOptions = Field(default_factory=BayesOptions)
+    ring_tolerance_m: float = Field(
+        0.02,
+        ge=0,
+        description="A reading's sonar may sit this far from the set's ring's, metres [G].",
+    )
+    ring_tolerance_deg: float = Field(
+        2.0, ge=0, description="...and face this far from its heading, degrees [G]."
+    )
+    ring_mismatch: Literal["error", "warn"] = Field(
+        "error",
+        description=(
+            "Readings of another sonar ring than the LEM set's templates were drawn with:"
+            " 'error' raises a PluginError once (a LocalizerFault) and ignores those readings;"
+            " 'warn' logs a warning once and uses them."
+        ),
+    )
 
     @model_validator(mode="after")
     def _one_lemset(self) -> LemLocalizerOptions:
@@ -133,9 +152,14 @@ class LemLocalizerOptions(BaseModel):
 class LemLocalizer:
     """Global localization over the convex subdivisions of a LEM set."""
 
-    def __init__(self, options: LemLocalizerOptions, lemset: LemSet) -> None:
+    def __init__(
+        self, options: LemLocalizerOptions, lemset: LemSet, log: logging.Logger | None = None
+    ) -> None:
         self.options = options
         self.lemset = lemset
+        self._log = log or logging.getLogger("smartloc.plugin.lem")
+        self._ring_ok: FloatArray | None = None  # the last ring found to match
+        self._ring_bad: FloatArray | None = None  # the last ring found not to match
         m = len(lemset)
         self.probability: FloatArray = np.full(m, 1.0 / m)
         self.final: FloatArray = np.full(m, 1.0 / m)
@@ -170,9 +194,52 @@ class LemLocalizer:
         if self.options.sensor not in ("sonar", "both"):
             return
         for reading in frame.sonar:
+            if not self._ring_matches(reading.mounts):
+                continue
             local, ranges = reading.points(self.options.sonar_max_range_m)
             odom = self._odom if reading.odometry is None else reading.odometry.as_array()
             self._add(reading.timestamp, odom, local, ranges)
+
+    def _ring_matches(self, mounts: FloatArray) -> bool:
+        """Whether readings of this ring may be matched against the set (checked once per ring).
+
+        Per-viewpoint templates are drawn with one ring geometry (``LemOptions.view_mounts``);
+        the paper's TLEMs (``walls``, ``visible``) do not depend on it.
+
+        Raises:
+            PluginError: The first reading of a ring that does not match, with
+                ``ring_mismatch: error`` (later readings of that ring are ignored).
+        """
+        for known, verdict in ((self._ring_ok, True), (self._ring_bad, False)):
+            if known is not None and known.shape == mounts.shape and np.array_equal(known, mounts):
+                return verdict
+        opts = self.lemset.options
+        wrong = (
+            None
+            if opts.tlem_source != "viewpoints"
+            else ring_mismatch(
+                opts.view_mount_poses(),
+                mounts,
+                self.options.ring_tolerance_m,
+                self.options.ring_tolerance_deg,
+            )
+        )
+        if wrong is None:
+            self._ring_ok = np.array(mounts)
+            return True
+        message = (
+            f"lem: the sonar readings' ring ({describe_ring(mounts)}) is not the ring the LEM"
+            f" set {self.lemset.name!r} was drawn with ({describe_ring(opts.view_mount_poses())}):"
+            f" {wrong}. Rebuild the set with the robot's ring: smartloc lem build WORLD --out"
+            " SET.npz --sonar-mounts SIM.yaml (the sonar: block of 'smartloc sim --options')"
+            " and give it as 'lemset' (docs/lem.md, 'The sonar ring of the templates')"
+        )
+        if self.options.ring_mismatch == "warn":
+            self._ring_ok = np.array(mounts)
+            self._log.warning("%s; matching them anyway (ring_mismatch: warn)", message)
+            return True
+        self._ring_bad = np.array(mounts)
+        raise PluginError(message + "; its readings are ignored")
 
     def update(self, scan: LaserScan, world_map: Any) -> None:
         """One LEM matching step and one Bayes step over the subdivisions."""
@@ -308,11 +375,11 @@ def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> Lem
 
         cache_dir = resolve_cache_dir(options.cache, options.cache_dir, context.base_dir)
         lemset = world_lemset(options.world, options.build_seed, context.base_dir, cache_dir)
-        return LemLocalizer(options, lemset)
+        return LemLocalizer(options, lemset, context.log)
     path = Path(str(options.lemset))
     if not path.is_absolute():
         path = context.base_dir / path
-    return LemLocalizer(options, load_lemset(path))
+    return LemLocalizer(options, load_lemset(path), context.log)
 
 
 class LemMonitorOptions(BaseModel):

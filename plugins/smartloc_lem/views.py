@@ -12,6 +12,15 @@ directions, each the nearest return within its ``view_cone_deg`` cone sampled by
 the sensor range), and the sweep is drawn *exactly like a CLEM*
 (:func:`smartloc_lem.clem.build_clem`) and centred on its own LEM centre.
 
+The sweep's ring geometry is the robot's when ``view_mounts`` is given: each sonar is cast
+from its own mounting point along its own heading, as the simulator and the ``lem`` localizer
+place it. The robot's heading at a viewpoint is unknown and an uneven ring (a Pioneer's front
+and back arrays) is not rotation-invariant, so the template pools the sweeps of the ring at
+``view_headings`` headings evenly spread round the viewpoint (their union) [G, chosen by
+measurement: docs/lem.md]; the default (``view_mounts`` ``None``) is ``view_beams`` even beam
+directions from the viewpoint itself, an even ring at the robot's centre, which needs no
+pooling. :func:`ring_mismatch` tells whether a reading's ring is the one a set was drawn with.
+
 Everything the online step needs is precomputed and vectorised: the RPT ring vectors and the
 2DSM row/column profiles of every view at the ``K`` rotations ``θ_i`` (as the paper
 precomputes its rotated TLEMs), stored as counts and, in memory, as zero-mean unit-norm rows
@@ -45,8 +54,10 @@ if TYPE_CHECKING:
 __all__ = [
     "SUBCELLS",
     "ViewTemplates",
+    "describe_ring",
     "grid_viewpoints",
     "normalise",
+    "ring_mismatch",
     "rotated_profiles",
     "sonar_view",
     "view_templates",
@@ -151,6 +162,30 @@ def _cast(
     return np.asarray(rng), np.asarray(cos_inc)
 
 
+def _cast_from(
+    segments: FloatArray, origins: FloatArray, angles: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`_cast` with one origin per ray: ``origins (R, 2)``, ``angles (R,)``."""
+    d = np.column_stack([np.cos(angles), np.sin(angles)])
+    if len(segments) == 0:
+        return np.full(len(angles), np.inf), np.zeros(len(angles))
+    a = segments[None, :, 0:2] - origins[:, None, :]
+    e = segments[None, :, 2:4] - segments[None, :, 0:2]
+    denom = d[:, None, 0] * e[..., 1] - d[:, None, 1] * e[..., 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = (a[..., 0] * e[..., 1] - a[..., 1] * e[..., 0]) / denom
+        t = (a[..., 0] * d[:, None, 1] - a[..., 1] * d[:, None, 0]) / denom
+    ok = (np.abs(denom) > 1e-12) & (s > 1e-9) & (t >= 0) & (t <= 1)
+    s = np.where(ok, s, np.inf)
+    j = np.argmin(s, axis=1)
+    rng = s[np.arange(len(angles)), j]
+    seg_e = segments[:, 2:4] - segments[:, 0:2]
+    length = np.maximum(np.hypot(seg_e[:, 0], seg_e[:, 1]), 1e-12)
+    normal = np.column_stack([-seg_e[:, 1], seg_e[:, 0]]) / length[:, None]
+    cos_inc = np.abs((d * normal[j]).sum(axis=1))
+    return np.asarray(rng), np.asarray(cos_inc)
+
+
 def sonar_view(
     segments: npt.ArrayLike,
     origin: tuple[float, float],
@@ -160,25 +195,37 @@ def sonar_view(
     rays_per_cone: int,
     specular_deg: float,
     max_range: float,
+    mounts: npt.ArrayLike | None = None,
+    headings: int = 1,
 ) -> tuple[FloatArray, FloatArray]:
     """A noise-free sonar sweep from ``origin`` (frame: world axes, origin at ``origin``).
 
-    Each of ``beams`` evenly spaced beam directions reports the nearest return among
-    ``rays_per_cone`` rays across its cone; a ray meeting a wall at more than ``specular_deg``
-    incidence is lost (specular reflection) and ranges at or beyond ``max_range`` are no
-    return [G: the simulator's sonar model].
+    Without ``mounts``, each of ``beams`` evenly spaced beam directions is cast from
+    ``origin`` itself (an even ring at the robot's centre). With ``mounts`` (``(S, 3)``: each
+    sonar's ``x, y`` in metres and heading in radians in the robot frame), the robot stands
+    at ``origin`` with each of ``headings`` headings ``ψ_h = 2πh/headings`` in turn, and every
+    sonar's beam is cast from its mounting point ``origin + R(ψ_h)·(x, y)`` along ``ψ_h + θ``;
+    the sweep is the union of those ``S·headings`` beams (``beams`` is then unused). Each beam
+    reports the nearest return among ``rays_per_cone`` rays across its cone; a ray meeting a
+    wall at more than ``specular_deg`` incidence is lost (specular reflection) and ranges at or
+    beyond ``max_range`` are no return [G: the simulator's sonar model]. A range is measured
+    from the beam's own mounting point, as a sonar reading's.
 
     Returns:
-        ``(points (P, 2), ranges (P,))`` of the beams that returned, in beam order.
+        ``(points (P, 2), ranges (P,))`` of the beams that returned, in beam order (with
+        ``mounts``: heading by heading, sonar by sonar).
     """
     segs = np.asarray(segments, dtype=np.float64).reshape(-1, 4)
     o = np.asarray(origin, dtype=np.float64)
+    half = math.radians(cone_deg) / 2
+    spread = np.linspace(-half, half, rays_per_cone) if rays_per_cone > 1 else np.zeros(1)
+    if mounts is not None:
+        return _mounted_view(segs, o, np.asarray(mounts, dtype=np.float64), headings, spread,
+                             specular_deg, max_range)  # fmt: skip
     # only segments that come within range can be seen
     near = _segment_distance(o, segs) < max_range
     segs = segs[near]
     centres = 2 * np.pi * np.arange(beams) / beams
-    half = math.radians(cone_deg) / 2
-    spread = np.linspace(-half, half, rays_per_cone) if rays_per_cone > 1 else np.zeros(1)
     angles = (centres[:, None] + spread[None, :]).ravel()
     rng, cos_inc = _cast(segs, o, angles)
     lost = (cos_inc < math.cos(math.radians(specular_deg))) | (rng >= max_range)
@@ -186,6 +233,38 @@ def sonar_view(
     ok = np.isfinite(nearest)
     r = nearest[ok]
     pts = np.column_stack([r * np.cos(centres[ok]), r * np.sin(centres[ok])])
+    return np.asarray(pts, dtype=np.float64), np.asarray(r, dtype=np.float64)
+
+
+def _mounted_view(
+    segs: FloatArray,
+    o: FloatArray,
+    mounts: FloatArray,
+    headings: int,
+    spread: FloatArray,
+    specular_deg: float,
+    max_range: float,
+) -> tuple[FloatArray, FloatArray]:
+    """The sweep of a mounted ring at ``headings`` robot headings (see :func:`sonar_view`)."""
+    m = mounts.reshape(-1, 3)
+    if headings < 1:
+        raise ValueError(f"a mounted sweep needs at least one heading, not {headings}")
+    psi = 2 * np.pi * np.arange(headings) / headings
+    c, s = np.cos(psi)[:, None], np.sin(psi)[:, None]
+    ox = o[0] + c * m[None, :, 0] - s * m[None, :, 1]  # (H, S) mounting points, world
+    oy = o[1] + s * m[None, :, 0] + c * m[None, :, 1]
+    centres = (psi[:, None] + m[None, :, 2]).ravel()  # (H·S,) beam axes
+    starts = np.column_stack([ox.ravel(), oy.ravel()])
+    reach = max_range + float(np.hypot(m[:, 0], m[:, 1]).max())
+    segs = segs[_segment_distance(o, segs) < reach]
+    k = len(spread)
+    angles = (centres[:, None] + spread[None, :]).ravel()
+    rng, cos_inc = _cast_from(segs, np.repeat(starts, k, axis=0), angles)
+    lost = (cos_inc < math.cos(math.radians(specular_deg))) | (rng >= max_range)
+    nearest = np.where(lost, np.inf, rng).reshape(len(centres), k).min(axis=1)
+    ok = np.isfinite(nearest)
+    r = nearest[ok]
+    pts = starts[ok] - o + r[:, None] * np.column_stack([np.cos(centres[ok]), np.sin(centres[ok])])
     return np.asarray(pts, dtype=np.float64), np.asarray(r, dtype=np.float64)
 
 
@@ -308,8 +387,10 @@ def view_templates(
 ) -> tuple[npt.NDArray[np.uint16], npt.NDArray[np.uint16], npt.NDArray[np.uint16]]:
     """Ring, row and column counts of the views from ``viewpoints`` (one subdivision's).
 
-    Each view is a :func:`sonar_view` drawn by :func:`smartloc_lem.clem.build_clem` (so a
-    template is what a CLEM of that sweep would be) and centred on its LEM centre.
+    Each view is a :func:`sonar_view` (with the ring ``options.view_mounts`` at
+    ``options.view_headings`` headings when given) drawn by
+    :func:`smartloc_lem.clem.build_clem` (so a template is what a CLEM of that sweep would be)
+    and centred on its LEM centre.
 
     Args:
         viewpoints: ``(V, 2)`` positions, world, metres.
@@ -324,6 +405,7 @@ def view_templates(
 
     size = options.template.size
     ring_of, _ = ring_index(size)
+    mounts = options.view_mount_poses()
     rings, rows, cols = [], [], []
     for x, y in viewpoints:
         pts, rr = sonar_view(
@@ -334,6 +416,8 @@ def view_templates(
             rays_per_cone=options.view_rays_per_cone,
             specular_deg=options.view_specular_deg,
             max_range=options.sensor_range_m,
+            mounts=mounts,
+            headings=options.view_headings,
         )
         feats = build_clem(pts, rr, options, ClemOptions())
         start = (float(pts[:, 0].mean()), float(pts[:, 1].mean())) if len(pts) else (0.0, 0.0)
@@ -344,3 +428,84 @@ def view_templates(
         rows.append(r.astype(np.uint16))
         cols.append(c.astype(np.uint16))
     return np.stack(rings), np.stack(rows), np.stack(cols)
+
+
+def describe_ring(mounts: npt.ArrayLike | None) -> str:
+    """A ring's geometry in words, for messages.
+
+    Args:
+        mounts: ``(S, 3)`` mounting poses (``x, y`` m, heading rad); ``None`` is the default
+            templates' even ring at the robot's centre.
+
+    Returns:
+        e.g. ``"an even ring at the robot's centre"`` or ``"16 sonars at (x m, y m, θ°):
+        (0.069, 0.136, 90), ..."``.
+    """
+    if mounts is None:
+        return "an even ring at the robot's centre (LemOptions.view_mounts none)"
+    m = np.asarray(mounts, dtype=np.float64).reshape(-1, 3)
+    if _is_centred_even(m, 1e-6, 1e-6):
+        return f"an even ring of {len(m)} at the robot's centre"
+    listed = ", ".join(f"({x:.3f}, {y:.3f}, {math.degrees(t):.0f})" for x, y, t in m[:4])
+    if len(m) > 4:
+        listed += ", ..."
+    return f"{len(m)} sonars at (x m, y m, θ°): {listed}"
+
+
+def _angle_gap(a: npt.ArrayLike, b: npt.ArrayLike) -> FloatArray:
+    d = (np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64) + np.pi) % (
+        2 * np.pi
+    ) - np.pi
+    return np.asarray(np.abs(d), dtype=np.float64)
+
+
+def _is_centred_even(m: FloatArray, tol_m: float, tol_rad: float) -> bool:
+    """All sonars at the centre, headings evenly spread (in any order, any common offset)."""
+    if float(np.hypot(m[:, 0], m[:, 1]).max()) > tol_m:
+        return False
+    h = np.sort(m[:, 2] % (2 * np.pi))
+    even = h[0] + 2 * np.pi * np.arange(len(h)) / len(h)
+    return bool(_angle_gap(h, even).max() <= tol_rad)
+
+
+def ring_mismatch(
+    view_mounts: npt.ArrayLike | None,
+    mounts: npt.ArrayLike,
+    tolerance_m: float = 0.02,
+    tolerance_deg: float = 2.0,
+) -> str | None:
+    """How a reading's sonar ring differs from the ring a LEM set's templates were drawn with.
+
+    Args:
+        view_mounts: The set's ring (``LemOptions.view_mount_poses()``); ``None`` is the
+            default sweep, an even ring at the robot's centre (any count of sonars matches).
+        mounts: ``(S, 3)`` the reading's mounting poses (``x, y`` m, heading rad).
+        tolerance_m: Largest position difference of a sonar, metres [G].
+        tolerance_deg: Largest heading difference of a sonar, degrees [G].
+
+    Returns:
+        ``None`` when they match, else what differs (in words).
+    """
+    m = np.asarray(mounts, dtype=np.float64).reshape(-1, 3)
+    tol_rad = math.radians(tolerance_deg)
+    if view_mounts is None:
+        if _is_centred_even(m, tolerance_m, tol_rad):
+            return None
+        off = float(np.hypot(m[:, 0], m[:, 1]).max())
+        if off > tolerance_m:
+            return f"a sonar is mounted {off:.3f} m from the centre (tolerance {tolerance_m:g} m)"
+        return f"the {len(m)} headings are not evenly spread (tolerance {tolerance_deg:g}°)"
+    v = np.asarray(view_mounts, dtype=np.float64).reshape(-1, 3)
+    if len(v) != len(m):
+        return f"the readings have {len(m)} sonars, the set's ring {len(v)}"
+    dist = np.hypot(*(m[:, :2] - v[:, :2]).T)
+    turn = _angle_gap(m[:, 2], v[:, 2])
+    bad = np.flatnonzero((dist > tolerance_m) | (turn > tol_rad))
+    if len(bad) == 0:
+        return None
+    i = int(bad[0])
+    return (
+        f"{len(bad)} of the {len(m)} sonars differ, first sonar {i}: {dist[i]:.3f} m and"
+        f" {math.degrees(turn[i]):.1f}° from the set's (tolerance {tolerance_m:g} m,"
+        f" {tolerance_deg:g}°)"
+    )

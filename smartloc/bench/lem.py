@@ -2,7 +2,9 @@
 
 Random trials on a bundled world: a start pose uniform over the free space (at least the robot
 radius plus 0.1 m from any wall), a uniform heading, the robot driving an arc (``v``, ``±ω``)
-for the window while the 16-sonar ring reads at 24 Hz with noisy odometry. The truth is the
+for the window while the 16-sonar ring reads at 24 Hz with noisy odometry (the simulator's
+even ring at the centre, or any ring: ``TrialOptions.sonar_mounts``, ``--sonar-mounts``). The
+truth is the
 subdivision holding the final pose. Each trial is matched by LEM (the most probable
 subdivision of one step, uniform prior) and by point-to-point ICP against every subdivision's
 reference scan, on the *same* readings, for a sweep of measurement counts (how many ring
@@ -13,7 +15,8 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import click
@@ -23,6 +26,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from rich.table import Table
 
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
+from smartloc.sim.sensors import SonarMount, SonarOptions
 
 __all__ = [
     "BAR_STEP_MS",
@@ -33,6 +37,7 @@ __all__ = [
     "lemset_for_world",
     "make_trials",
     "plot_sweeps",
+    "read_sonar_ring",
     "run_lem_bench",
     "trial_points",
     "world_geometry",
@@ -50,6 +55,19 @@ class TrialOptions(BaseModel):
     speed_mps: float = Field(0.2, ge=0, description="Forward speed during the window, m/s.")
     turn_rate_rad_s: float = Field(0.5, ge=0, description="Turn rate (random sign), rad/s.")
     margin_m: float = Field(0.1, ge=0, description="Extra clearance beyond the robot radius, m.")
+    sonar_mounts: tuple[SonarMount, ...] | None = Field(
+        None,
+        description=(
+            "The trials' sonar ring: each sonar's {x_m, y_m, theta_deg} on the robot (as the"
+            " simulator's sonar.mounts); none: the simulator's even 16-ring at the centre."
+        ),
+    )
+
+    def sonar(self) -> SonarOptions:
+        """The simulated sonar ring of the trials."""
+        if self.sonar_mounts is None:
+            return SonarOptions()
+        return SonarOptions(mounts=self.sonar_mounts)
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,12 +77,14 @@ class Trial:
     Attributes:
         pose: True final pose ``(x, y, theta)`` in the map.
         truth: Index of the subdivision holding it.
-        readings: ``(ranges (16,), odometry pose (3,))`` per ring reading, oldest first.
+        readings: ``(ranges (S,), odometry pose (3,))`` per ring reading, oldest first.
+        mounts: ``(S, 3)`` the ring's mounting poses (``x, y`` m, heading rad, robot frame).
     """
 
     pose: FloatArray
     truth: int
     readings: tuple[tuple[FloatArray, FloatArray], ...]
+    mounts: FloatArray = field(default_factory=lambda: SonarOptions().mount_poses())
 
 
 def world_geometry(world: Any) -> Any:
@@ -98,9 +118,10 @@ def make_trials(
     from smartloc.se2 import Pose2D
     from smartloc.sim.geometry import point_in_polygon
     from smartloc.sim.robot import Odometry, OdometryNoise, arc_motion
-    from smartloc.sim.sensors import SonarOptions, simulate_sonar
+    from smartloc.sim.sensors import simulate_sonar
 
-    sonar = SonarOptions()
+    sonar = options.sonar()
+    mounts = sonar.mount_poses()
     dt = 1.0 / sonar.rate_hz
     steps = max(1, round(options.window_s * sonar.rate_hz))
     radius = world.model.robot.radius_m + options.margin_m
@@ -120,7 +141,7 @@ def make_trials(
         readings = []
         ok = True
         for _ in range(steps):
-            ranges = simulate_sonar(sonar, pose, world.shapes, none, rng)
+            ranges = simulate_sonar(sonar, pose, world.shapes, none, rng, mounts)
             readings.append((ranges, odom.pose.as_array()))
             nxt = arc_motion(pose, options.speed_mps, omega, dt)
             if world.clearance_at(nxt.x, nxt.y) < radius:
@@ -131,26 +152,66 @@ def make_trials(
         if not ok:
             continue
         # the last reading is taken at the final pose
-        readings[-1] = (simulate_sonar(sonar, pose, world.shapes, none, rng), odom.pose.as_array())
+        last = simulate_sonar(sonar, pose, world.shapes, none, rng, mounts)
+        readings[-1] = (last, odom.pose.as_array())
         inside = [j for j, p in enumerate(polys) if point_in_polygon([[pose.x, pose.y]], p)[0]]
         if len(inside) != 1:
             continue
-        out.append(Trial(pose.as_array(), inside[0], tuple(readings)))
+        out.append(Trial(pose.as_array(), inside[0], tuple(readings), mounts))
     return out
 
 
 def trial_points(trial: Trial, readings: int) -> tuple[FloatArray, FloatArray]:
-    """Points of ``readings`` ring readings of the trial (evenly spread, the last one always)."""
-    from smartloc.sim.sensors import SonarOptions
-    from smartloc_lem.clem import accumulate
+    """Points of ``readings`` ring readings of the trial (evenly spread, the last one always).
 
-    sonar = SonarOptions()
+    Each return is placed as the ``lem`` localizer places it (``SonarReading.points``): its
+    sonar's mounting pose composed with the range, carried by the reading's odometry into the
+    frame of the last reading.
+    """
+    from smartloc.io.records import SonarReading
+    from smartloc.se2 import between, transform_points
+
+    max_range = SonarOptions().max_range_m
     n = len(trial.readings)
     k = max(1, min(readings, n))
     pick = np.unique(np.round(np.linspace(n - 1, 0, k)).astype(int))[::-1]
     chosen = [trial.readings[i] for i in sorted(pick)]
-    angles = 2 * np.pi * np.arange(sonar.count) / sonar.count
-    return accumulate(chosen, angles, sonar.max_range_m)
+    last = np.asarray(chosen[-1][1], dtype=np.float64)
+    pts: list[FloatArray] = []
+    rng: list[FloatArray] = []
+    for ranges, pose in chosen:
+        local, r = SonarReading(0.0, ranges, trial.mounts, max_range).points()
+        pts.append(transform_points(between(last, np.asarray(pose, dtype=np.float64)), local))
+        rng.append(r)
+    return np.vstack(pts), np.concatenate(rng)
+
+
+def read_sonar_ring(path: str | Path) -> tuple[SonarMount, ...] | None:
+    """The sonar ring of a simulator options file (``smartloc sim --options``).
+
+    Its ``sonar:`` block gives the ring (``mounts``, or an even ring of ``count`` at
+    ``ring_radius_m``); every other key keeps its default. A file holding only
+    ``sonar: {mounts: [...]}`` is such a file.
+
+    Returns:
+        The mounts; ``None`` for the even ring at the robot's centre (the default templates'
+        ring, whatever its count).
+
+    Raises:
+        ConfigError: The file is not a valid simulator options file (file, line, key).
+    """
+    from smartloc.sim.simulator import SimOptions
+    from smartloc.yamlfile import load_model
+
+    sonar = load_model(SimOptions, Path(path), filename=str(path)).sonar
+    if sonar.mounts is not None:
+        return sonar.mounts
+    if sonar.ring_radius_m == 0.0:
+        return None
+    return tuple(
+        SonarMount(x_m=float(x), y_m=float(y), theta_deg=math.degrees(float(t)))
+        for x, y, t in sonar.mount_poses()
+    )
 
 
 #: The issue's bars.
@@ -161,7 +222,12 @@ DEFAULT_READINGS = (1, 2, 4, 8, 16, 48)
 
 
 def _sweep(
-    world_name: str, trials: int, readings: tuple[int, ...], seed: int, options: Any = None
+    world_name: str,
+    trials: int,
+    readings: tuple[int, ...],
+    seed: int,
+    options: Any = None,
+    trial_options: TrialOptions | None = None,
 ) -> dict[str, Any]:
     from scipy.spatial import cKDTree
 
@@ -173,7 +239,7 @@ def _sweep(
     lemset = lemset_for_world(world, seed, options)
     trees = [cKDTree(s if len(s) else np.zeros((1, 2))) for s in lemset.reference_scans]
     rng = np.random.default_rng(seed)
-    drawn = make_trials(world, trials, rng, TrialOptions())
+    drawn = make_trials(world, trials, rng, trial_options or TrialOptions())
     rows = []
     for k in readings:
         lem_ok = icp_ok = 0
@@ -194,7 +260,7 @@ def _sweep(
         rows.append(
             {
                 "ring_readings": k,
-                "measurements": 16 * k,
+                "measurements": len(drawn[0].mounts) * k if drawn else 16 * k,
                 "mean_points": round(npts / len(drawn), 1),
                 "lem_success": round(lem_ok / len(drawn), 4),
                 "icp_success": round(icp_ok / len(drawn), 4),
@@ -210,7 +276,9 @@ def _sweep(
     }
 
 
-def _bar_run(trials: int, seed: int, options: Any = None) -> dict[str, Any]:
+def _bar_run(
+    trials: int, seed: int, options: Any = None, trial_options: TrialOptions | None = None
+) -> dict[str, Any]:
     from smartloc.sim.world import load_world
     from smartloc_lem.match import match
 
@@ -218,7 +286,8 @@ def _bar_run(trials: int, seed: int, options: Any = None) -> dict[str, Any]:
     b0 = time.thread_time()
     lemset = lemset_for_world(world, seed, options)
     build_s = time.thread_time() - b0
-    drawn = make_trials(world, trials, np.random.default_rng(seed + 1), TrialOptions())
+    topts = trial_options or TrialOptions()
+    drawn = make_trials(world, trials, np.random.default_rng(seed + 1), topts)
     top1 = top3 = largest = 0
     biggest = int(np.argmax([c.area for c in world.cells]))
     cpu: list[float] = []
@@ -247,7 +316,7 @@ def _bar_run(trials: int, seed: int, options: Any = None) -> dict[str, Any]:
         ),
         "build_cpu_s": round(build_s, 2),
         "trials": len(drawn),
-        "window_s": TrialOptions().window_s,
+        "window_s": topts.window_s,
         "top1": round(rate, 4),
         "top3": round(top3 / len(drawn), 4),
         "largest_subdivision_top1": round(largest / len(drawn), 4),
@@ -262,7 +331,9 @@ def _bar_run(trials: int, seed: int, options: Any = None) -> dict[str, Any]:
     }
 
 
-def _filter_run(trials: int, updates: int, seed: int, options: Any = None) -> dict[str, Any]:
+def _filter_run(
+    trials: int, updates: int, seed: int, options: Any = None, ring: TrialOptions | None = None
+) -> dict[str, Any]:
     """The ``lem`` localizer over ``updates`` consecutive 2 s windows (Bayes filter, Eq. 5–8).
 
     Success after update ``u``: the localizer's most probable subdivision is the one holding
@@ -271,29 +342,27 @@ def _filter_run(trials: int, updates: int, seed: int, options: Any = None) -> di
     """
     from smartloc.io.records import LaserScan, SonarReading
     from smartloc.se2 import Pose2D, between
-    from smartloc.sim.sensors import SonarOptions
     from smartloc.sim.world import load_world
     from smartloc.sources import Frame
     from smartloc_lem.localizer import LemLocalizer, LemLocalizerOptions
 
     world = load_world("office_floor")
     lemset = lemset_for_world(world, seed, options)
-    base = TrialOptions()
-    opts = TrialOptions(window_s=base.window_s * updates)
+    base = ring or TrialOptions()
+    opts = base.model_copy(update={"window_s": base.window_s * updates})
     drawn = make_trials(world, trials, np.random.default_rng(seed + 2), opts)
     per_window = round(base.window_s * 24)
     no_scan = LaserScan(timestamp=0.0, ranges=np.zeros(0), angle_min=0.0,
                         angle_increment=0.0, max_range=1.0)  # fmt: skip
     hits = np.zeros(updates)
-    sonar = SonarOptions()  # make_trials' ring: the simulator's default
-    ring = sonar.mount_poses()
+    max_range = base.sonar().max_range_m
     for tr in drawn:
         loc = LemLocalizer(LemLocalizerOptions(lemset="(in memory)"), lemset)
         prev = tr.readings[0][1]
         done = 0
         for k, (ranges, odom) in enumerate(tr.readings):
             at = Pose2D.from_array(odom)
-            reading = SonarReading(k / 24.0, ranges, ring, sonar.max_range_m, odometry=at)
+            reading = SonarReading(k / 24.0, ranges, tr.mounts, max_range, odometry=at)
             frame = Frame(time=k / 24.0, odometry=at, sonar=(reading,))
             loc.predict(Pose2D.from_array(between(prev, odom)), frame)
             prev = odom
@@ -344,6 +413,7 @@ def run_lem_bench(
     filter_trials: int = 0,
     filter_updates: int = 5,
     options: Any = None,
+    trial_options: TrialOptions | None = None,
 ) -> dict[str, Any]:
     """The bar run (office_floor, full ring over the window) and the LEM/ICP sweeps.
 
@@ -356,17 +426,23 @@ def run_lem_bench(
         filter_trials: Trials of the multi-window filter run (0: skip it).
         filter_updates: Consecutive 2 s windows per filter trial.
         options: ``LemOptions`` of the LEM sets (default: ``LemOptions()``).
+        trial_options: How the trials are drawn, their sonar ring included (default:
+            ``TrialOptions()``, the even 16-ring at the centre).
 
     Returns:
         The JSON-ready result.
     """
     from smartloc.bench._timing import result_envelope
     from smartloc_lem.lemset import LemOptions
+    from smartloc_lem.views import describe_ring
 
     opts = options or LemOptions()
-    bar = _bar_run(bar_trials, seed, opts)
-    sweeps = [_sweep(w, trials, readings, seed, opts) for w in worlds]
-    filt = _filter_run(filter_trials, filter_updates, seed, opts) if filter_trials > 0 else None
+    topts = trial_options or TrialOptions()
+    bar = _bar_run(bar_trials, seed, opts, topts)
+    sweeps = [_sweep(w, trials, readings, seed, opts, topts) for w in worlds]
+    filt = (
+        _filter_run(filter_trials, filter_updates, seed, opts, topts) if filter_trials > 0 else None
+    )
     return result_envelope(
         "lem",
         {"bar": bar, "sweeps": sweeps, "filter": filt},
@@ -380,12 +456,17 @@ def run_lem_bench(
             "filter_updates": filter_updates,
             "tlem_source": opts.tlem_source,
             "viewpoint_spacing_m": opts.viewpoint_spacing_m,
+            "trial_ring": describe_ring(
+                None if topts.sonar_mounts is None else topts.sonar().mount_poses()
+            ),
+            "template_ring": describe_ring(opts.view_mount_poses()),
+            "view_headings": opts.view_headings if opts.view_mounts is not None else None,
         },
         notes=[
             "success = the true subdivision is the most probable one of a single LEM step "
             "(uniform prior) / the best ICP score",
             "times are thread CPU time, measured on a shared machine",
-            "trial: uniform pose, arc v=0.2 m/s, |w|=0.5 rad/s for 2 s, 16 sonars at 24 Hz",
+            "trial: uniform pose, arc v=0.2 m/s, |w|=0.5 rad/s for 2 s, the sonar ring at 24 Hz",
         ],
     )
 
@@ -411,6 +492,18 @@ def run_lem_bench(
 @click.option("--spacing", "spacing_m", type=click.FloatRange(min=0, min_open=True),
               default=0.3, show_default=True,
               help="Viewpoint grid pitch for --source viewpoints, metres.")  # fmt: skip
+@click.option("--sonar-mounts", "sonar_file", type=click.Path(dir_okay=False, path_type=Path),
+              default=None,
+              help="The trials' sonar ring: a simulator options file (sonar: mounts:, as "
+                   "'smartloc sim --options'); default: the even 16-ring at the centre."
+              )  # fmt: skip
+@click.option("--view-ring", type=click.Choice(["trials", "even"]), default="trials",
+              show_default=True,
+              help="Draw the templates with the trials' ring, or with the default even ring "
+                   "at the centre (to measure a mismatch).")  # fmt: skip
+@click.option("--view-headings", type=click.IntRange(min=1), default=None,
+              help="Robot headings pooled per viewpoint template for a mounted ring "
+                   "[default: LemOptions' 24].")  # fmt: skip
 @click.option("--seed", type=int, default=0, show_default=True)
 @format_option
 @click.pass_context
@@ -425,6 +518,9 @@ def command(
     plot_path: str | None,
     source: str,
     spacing_m: float,
+    sonar_file: Path | None,
+    view_ring: str,
+    view_headings: int | None,
     seed: int,
     fmt: str,
 ) -> None:
@@ -435,6 +531,7 @@ def command(
       smartloc bench lem --plot lem_vs_icp.png
       smartloc bench lem --trials 20 --bar-trials 50 --format json > lem.json
       smartloc bench lem --source walls --filter-trials 0   # the paper's one TLEM each
+      smartloc bench lem --sonar-mounts pioneer.yaml --filter-trials 0 --format json
     """
     from smartloc_lem.lemset import LemOptions
 
@@ -444,10 +541,16 @@ def command(
         raise click.BadParameter(f"--readings must be integers, got {readings!r}") from exc
     if not counts or min(counts) < 1:
         raise click.BadParameter("--readings needs positive integers, e.g. 1,4,16,48")
-    options = LemOptions(tlem_source=source, viewpoint_spacing_m=spacing_m)
+    mounts = read_sonar_ring(sonar_file) if sonar_file is not None else None
+    ring: dict[str, Any] = {"view_mounts": mounts if view_ring == "trials" else None}
+    if view_headings is not None:
+        ring["view_headings"] = view_headings
+    options = LemOptions(tlem_source=source, viewpoint_spacing_m=spacing_m, **ring)
+    trial_options = TrialOptions(sonar_mounts=mounts)
     result = run_lem_bench(
-        worlds, trials, bar_trials, counts, seed, filter_trials, filter_updates, options
-    )
+        worlds, trials, bar_trials, counts, seed, filter_trials, filter_updates, options,
+        trial_options,
+    )  # fmt: skip
     r = result["results"]
     if plot_path:
         plot_sweeps(r["sweeps"], plot_path)

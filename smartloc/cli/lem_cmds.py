@@ -45,6 +45,14 @@ def lem() -> None:
 @click.option("--spacing", "spacing_m", type=click.FloatRange(min=0, min_open=True),
               default=0.3, show_default=True,
               help="Viewpoint grid pitch for --source viewpoints, metres [G].")  # fmt: skip
+@click.option("--sonar-mounts", "sonar_file", type=click.Path(dir_okay=False, path_type=Path),
+              default=None,
+              help="Draw the viewpoint templates with this robot's sonar ring: a simulator "
+                   "options file (sonar: mounts:, as 'smartloc sim --options'); default: an "
+                   "even ring at the robot's centre.")  # fmt: skip
+@click.option("--view-headings", type=click.IntRange(min=1), default=None,
+              help="With --sonar-mounts: robot headings whose sweeps are pooled into each "
+                   "viewpoint's template [default: 24].")  # fmt: skip
 @click.option("--overwrite", "--force", "overwrite", is_flag=True, help="Replace an existing file.")
 @click.option("--no-cache", is_flag=True,
               help="Build even when the LEM set cache holds the set, and do not cache it "
@@ -59,6 +67,8 @@ def build(
     circle_scale: float,
     source: str,
     spacing_m: float,
+    sonar_file: Path | None,
+    view_headings: int | None,
     overwrite: bool,
     no_cache: bool,
     fmt: str,
@@ -67,20 +77,24 @@ def build(
 
     WORLD is a bundled world name or a world file. The set is kept in the LEM set cache
     (docs/lem.md); building the same set again copies it from there (--no-cache builds).
+    The templates are drawn with the robot's sonar ring when --sonar-mounts names it (the
+    lem localizer refuses readings of another ring).
 
     \b
     Examples:
       smartloc lem build office_floor --out office.npz
+      smartloc lem build office_floor --out pioneer.npz --sonar-mounts pioneer_sim.yaml
       smartloc lem build my_world.yaml --out my.npz --cell 0.2 --size 96 --format json
     """
     import numpy as np
 
-    from smartloc.bench.lem import lemset_for_world, world_geometry
+    from smartloc.bench.lem import lemset_for_world, read_sonar_ring, world_geometry
     from smartloc.errors import ConfigError, Diagnostic, OutputFileError
     from smartloc.sim.world import load_world
     from smartloc_lem.cache import cached_lemset, default_cache_dir
     from smartloc_lem.lemset import LemOptions, save_lemset
     from smartloc_lem.template import TemplateOptions
+    from smartloc_lem.views import describe_ring
 
     if out.suffix != ".npz":
         raise OutputFileError(f"{out}: a LEM set is an .npz file; name it e.g. {out.stem}.npz")
@@ -88,6 +102,13 @@ def build(
         raise OutputFileError(f"{out} exists; pass --overwrite to replace it")
     if size % 2:
         raise click.BadParameter(f"the template side must be even, got {size}", param_hint="--size")
+    mounts = read_sonar_ring(sonar_file) if sonar_file is not None else None
+    if view_headings is not None and mounts is None:
+        raise click.BadParameter(
+            "only a mounted ring is swept at several headings; give --sonar-mounts with a ring"
+            " that is not the even ring at the centre",
+            param_hint="--view-headings",
+        )
     world = load_world(world_name)
     if not world.cells:
         raise ConfigError(
@@ -104,6 +125,8 @@ def build(
         circle_scale=circle_scale,
         tlem_source=source,
         viewpoint_spacing_m=spacing_m,
+        view_mounts=mounts,
+        **({} if view_headings is None else {"view_headings": view_headings}),
     )
     got = cached_lemset(
         world_geometry(world),
@@ -136,6 +159,8 @@ def build(
         "rotations": options.rotations,
         "source": source,
         "templates": len(lemset.views),
+        "sonar_ring": describe_ring(options.view_mount_poses()),
+        "view_headings": options.view_headings if mounts is not None else None,
         "occupied_cells": [int(n) for n in np.count_nonzero(lemset.rasters, axis=(1, 2))],
         "from_cache": got.loaded,
     }
@@ -145,7 +170,8 @@ def build(
         out_console().print(
             f"wrote {out}: {len(lemset)} target LEMs of {world.name} "
             f"({size}×{size} template, {cell_m:g} m cells, {options.rotations} rotations; "
-            f"{len(lemset.views)} matched templates, source {source})"
+            f"{len(lemset.views)} matched templates, source {source}; sonar ring: "
+            f"{describe_ring(options.view_mount_poses())})"
             + (" from the LEM set cache" if got.loaded else "")
         )
 
