@@ -13,6 +13,7 @@ readings of the window are used, evenly spread). Success = the truth is the top 
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from dataclasses import dataclass, field
@@ -228,6 +229,7 @@ def _sweep(
     seed: int,
     options: Any = None,
     trial_options: TrialOptions | None = None,
+    icp: bool = True,
 ) -> dict[str, Any]:
     from scipy.spatial import cKDTree
 
@@ -251,10 +253,10 @@ def _sweep(
             t0 = time.thread_time()
             m = match(lemset, pts, rr)
             t1 = time.thread_time()
-            icp = icp_localize(lemset, pts, trees=trees)
+            if icp:
+                icp_ok += int(icp_localize(lemset, pts, trees=trees).best == tr.truth)
             t2 = time.thread_time()
             lem_ok += int(m.best == tr.truth)
-            icp_ok += int(icp.best == tr.truth)
             lem_s += t1 - t0
             icp_s += t2 - t1
         rows.append(
@@ -263,9 +265,9 @@ def _sweep(
                 "measurements": len(drawn[0].mounts) * k if drawn else 16 * k,
                 "mean_points": round(npts / len(drawn), 1),
                 "lem_success": round(lem_ok / len(drawn), 4),
-                "icp_success": round(icp_ok / len(drawn), 4),
+                "icp_success": round(icp_ok / len(drawn), 4) if icp else None,
                 "lem_cpu_ms_per_trial": round(1e3 * lem_s / len(drawn), 2),
-                "icp_cpu_ms_per_trial": round(1e3 * icp_s / len(drawn), 2),
+                "icp_cpu_ms_per_trial": round(1e3 * icp_s / len(drawn), 2) if icp else None,
             }
         )
     return {
@@ -356,8 +358,14 @@ def _filter_run(
                         angle_increment=0.0, max_range=1.0)  # fmt: skip
     hits = np.zeros(updates)
     max_range = base.sonar().max_range_m
+    loc_options = LemLocalizerOptions(lemset="(in memory)", ring_mismatch="warn")
+    quiet = logging.getLogger("smartloc.bench.lem.filter")
+    quiet.propagate = False
+    quiet.addHandler(logging.NullHandler())
     for tr in drawn:
-        loc = LemLocalizer(LemLocalizerOptions(lemset="(in memory)"), lemset)
+        # --view-ring even measures a mismatch on purpose: match the readings anyway (the
+        # mismatch is reported once in the result, not warned about in every trial)
+        loc = LemLocalizer(loc_options, lemset, quiet)
         prev = tr.readings[0][1]
         done = 0
         for k, (ranges, odom) in enumerate(tr.readings):
@@ -391,8 +399,9 @@ def plot_sweeps(sweeps: list[dict[str, Any]], path: str) -> None:
         x = [r["measurements"] for r in sw["sweep"]]
         ax.plot(x, [r["lem_success"] for r in sw["sweep"]], "-o", color=colour,
                 label=f"LEM, {sw['world']}")  # fmt: skip
-        ax.plot(x, [r["icp_success"] for r in sw["sweep"]], "--s", color=colour,
-                label=f"ICP, {sw['world']}")  # fmt: skip
+        if all(r["icp_success"] is not None for r in sw["sweep"]):
+            ax.plot(x, [r["icp_success"] for r in sw["sweep"]], "--s", color=colour,
+                    label=f"ICP, {sw['world']}")  # fmt: skip
     ax.set_xscale("log", base=2)
     ax.set_xlabel("sonar measurements in the window")
     ax.set_ylabel("success rate (truth is the top subdivision)")
@@ -414,6 +423,7 @@ def run_lem_bench(
     filter_updates: int = 5,
     options: Any = None,
     trial_options: TrialOptions | None = None,
+    icp: bool = True,
 ) -> dict[str, Any]:
     """The bar run (office_floor, full ring over the window) and the LEM/ICP sweeps.
 
@@ -428,18 +438,24 @@ def run_lem_bench(
         options: ``LemOptions`` of the LEM sets (default: ``LemOptions()``).
         trial_options: How the trials are drawn, their sonar ring included (default:
             ``TrialOptions()``, the even 16-ring at the centre).
+        icp: Run the ICP baseline in the sweep (``False``: LEM only, ICP figures ``None``).
 
     Returns:
         The JSON-ready result.
     """
     from smartloc.bench._timing import result_envelope
     from smartloc_lem.lemset import LemOptions
-    from smartloc_lem.views import describe_ring
+    from smartloc_lem.views import describe_ring, ring_mismatch
 
     opts = options or LemOptions()
     topts = trial_options or TrialOptions()
+    mismatch = (
+        ring_mismatch(opts.view_mount_poses(), topts.sonar().mount_poses())
+        if opts.tlem_source == "viewpoints"
+        else None
+    )
     bar = _bar_run(bar_trials, seed, opts, topts)
-    sweeps = [_sweep(w, trials, readings, seed, opts, topts) for w in worlds]
+    sweeps = [_sweep(w, trials, readings, seed, opts, topts, icp) for w in worlds]
     filt = (
         _filter_run(filter_trials, filter_updates, seed, opts, topts) if filter_trials > 0 else None
     )
@@ -461,6 +477,8 @@ def run_lem_bench(
             ),
             "template_ring": describe_ring(opts.view_mount_poses()),
             "view_headings": opts.view_headings if opts.view_mounts is not None else None,
+            "icp": icp,
+            "ring_mismatch": mismatch,
         },
         notes=[
             "success = the true subdivision is the most probable one of a single LEM step "
@@ -504,6 +522,8 @@ def run_lem_bench(
 @click.option("--view-headings", type=click.IntRange(min=1), default=None,
               help="Robot headings pooled per viewpoint template for a mounted ring "
                    "[default: LemOptions' 24].")  # fmt: skip
+@click.option("--icp/--no-icp", default=True, show_default=True,
+              help="Run the ICP baseline in the sweep (--no-icp: LEM only, faster).")  # fmt: skip
 @click.option("--seed", type=int, default=0, show_default=True)
 @format_option
 @click.pass_context
@@ -521,6 +541,7 @@ def command(
     sonar_file: Path | None,
     view_ring: str,
     view_headings: int | None,
+    icp: bool,
     seed: int,
     fmt: str,
 ) -> None:
@@ -549,7 +570,7 @@ def command(
     trial_options = TrialOptions(sonar_mounts=mounts)
     result = run_lem_bench(
         worlds, trials, bar_trials, counts, seed, filter_trials, filter_updates, options,
-        trial_options,
+        trial_options, icp,
     )  # fmt: skip
     r = result["results"]
     if plot_path:
@@ -566,6 +587,11 @@ def command(
             f"{b['step_cpu_ms_median']:.1f} ms CPU (p95 {b['step_cpu_ms_p95']:.1f}); "
             f"{b['templates']} templates ({b['tlem_source']}, {b['template_mib']} MiB)"
         )
+        if result["params"]["ring_mismatch"] is not None:
+            console.print(
+                "templates drawn with another ring than the trials': "
+                f"{result['params']['ring_mismatch']}"
+            )
         for name in ("bar_top1", "bar_step_ms"):
             bar = b[name]
             mark = "[green]ok[/]" if bar["ok"] else "[red]FAIL[/]"
@@ -578,9 +604,11 @@ def command(
                     str(row["measurements"]),
                     f"{row['mean_points']:.0f}",
                     f"{row['lem_success']:.0%}",
-                    f"{row['icp_success']:.0%}",
+                    "—" if row["icp_success"] is None else f"{row['icp_success']:.0%}",
                     f"{row['lem_cpu_ms_per_trial']:.1f}",
-                    f"{row['icp_cpu_ms_per_trial']:.1f}",
+                    "—"
+                    if row["icp_cpu_ms_per_trial"] is None
+                    else f"{row['icp_cpu_ms_per_trial']:.1f}",
                 )
         console.print(table)
         if r["filter"] is not None:

@@ -388,3 +388,29 @@ def test_lem_build_draws_the_templates_with_the_given_ring(tmp_path: Path) -> No
     assert res.exit_code == 2 and "Traceback" not in res.output
     assert json.loads(res.stdout)["error"].endswith("sim.yaml: 1 problem found")
     assert "mounts lists no sonars" in res.stdout
+
+
+def test_bench_lem_takes_the_ring_for_trials_and_templates(tmp_path: Path) -> None:
+    from smartloc.cli import main
+
+    ring = _sim_file(tmp_path, _pioneer_yaml())
+    args = ["bench", "lem", "--world", "corridor", "--trials", "2", "--bar-trials", "2",
+            "--readings", "1,3", "--filter-trials", "1", "--filter-updates", "1",
+            "--spacing", "3", "--view-headings", "4", "--no-icp", "--sonar-mounts", str(ring),
+            "--format", "json"]  # fmt: skip
+    res = CliRunner().invoke(main, args)
+    assert res.exit_code in (0, 1), res.output
+    data = json.loads(res.stdout)
+    params = data["params"]
+    assert params["trial_ring"] == params["template_ring"] and params["view_headings"] == 4
+    assert params["ring_mismatch"] is None and params["icp"] is False
+    (sweep,) = data["results"]["sweeps"]
+    assert [row["measurements"] for row in sweep["sweep"]] == [16, 48]
+    assert all(row["icp_success"] is None for row in sweep["sweep"])
+    assert len(data["results"]["filter"]["top1_by_update"]) == 1
+    # the templates of the even centre ring against the Pioneer trials: a stated mismatch
+    res = CliRunner().invoke(main, [*args[:-2], "--view-ring", "even", "--format", "json"])
+    assert res.exit_code in (0, 1), res.output
+    data = json.loads(res.stdout)
+    assert data["params"]["template_ring"].startswith("an even ring at the robot's centre")
+    assert "from the centre" in data["params"]["ring_mismatch"]
