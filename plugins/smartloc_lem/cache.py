@@ -148,7 +148,7 @@ def _hash_array(h: Any, label: str, array: npt.ArrayLike) -> None:
 #: LemOptions fields added after the first cached sets: they enter the key only when they are
 #: not at their defaults, so the key of every earlier option set (the default one included)
 #: is unchanged (a default value builds exactly what was built before the field existed).
-_LATER_FIELDS = ("view_mounts", "view_headings")
+_LATER_FIELDS = ("view_mounts", "view_headings", "view_heading_pooling")
 
 
 def _key_options(options: LemOptions) -> dict[str, Any]:
@@ -170,7 +170,8 @@ def lemset_key(geometry: MapGeometry, options: LemOptions, seed: int) -> str:
 
     Returns:
         A SHA-256 hex digest over the geometry's arrays, the options' JSON (the sweep's ring,
-        ``view_mounts`` and ``view_headings``, only when not at their defaults), the seed,
+        ``view_mounts``, ``view_headings`` and ``view_heading_pooling``, only when not at
+        their defaults), the seed,
         the file format version and :data:`BUILDER_VERSION`.
     """
     header = {

@@ -44,7 +44,12 @@ from smartloc_lem.orientation import OrientationOptions, evr_vectors
 from smartloc_lem.rpt import ring_profile
 from smartloc_lem.template import Features, TemplateOptions, centred_raster, rasterize
 from smartloc_lem.twodsm import profiles
-from smartloc_lem.views import ViewTemplates, grid_viewpoints, view_templates
+from smartloc_lem.views import (
+    ViewTemplates,
+    grid_viewpoints,
+    view_templates,
+    views_per_viewpoint,
+)
 
 __all__ = [
     "FORMAT_VERSION",
@@ -125,6 +130,14 @@ class LemOptions(BaseModel):
             "With view_mounts: robot headings, evenly spread, whose sweeps of the ring are"
             " pooled into a viewpoint's one template (an uneven ring is not"
             " rotation-invariant) [G, measured: docs/lem.md]."
+        ),
+    )
+    view_heading_pooling: Literal["union", "separate"] = Field(
+        "union",
+        description=(
+            "With view_mounts: one template per viewpoint from the union of the sweeps at"
+            " view_headings headings, or one template per heading ('separate', view_headings"
+            " times the templates and memory) [G, measured: docs/lem.md]."
         ),
     )
     view_pooling: Literal["max", "mean"] = Field(
@@ -487,6 +500,7 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
                 poly, all_segments, options.viewpoint_spacing_m, options.viewpoint_clearance_m
             )
             vr, vrows, vcols = view_templates(vps, all_segments, options)
+            vps = np.repeat(vps, views_per_viewpoint(options), axis=0)
         else:  # the subdivision's TLEM is its one template
             vps = np.asarray(centre, dtype=np.float64)[None, :]
             vr = np.rint(rings[-1] * _ring_cells(t.size))[None].astype(np.uint16)

@@ -61,6 +61,7 @@ __all__ = [
     "rotated_profiles",
     "sonar_view",
     "view_templates",
+    "views_per_viewpoint",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -382,6 +383,32 @@ def rotated_profiles(
     return rows, cols
 
 
+def views_per_viewpoint(options: LemOptions) -> int:
+    """Templates per viewpoint: ``view_headings`` with ``view_heading_pooling`` ``separate``."""
+    separate = options.view_mounts is not None and options.view_heading_pooling == "separate"
+    return options.view_headings if separate else 1
+
+
+def _sweeps(options: LemOptions) -> list[tuple[FloatArray | None, int]]:
+    """``(mounts, headings)`` of each sweep drawn at a viewpoint, one per template."""
+    mounts = options.view_mount_poses()
+    if mounts is None or options.view_heading_pooling == "union":
+        return [(mounts, options.view_headings if mounts is not None else 1)]
+    out: list[tuple[FloatArray | None, int]] = []
+    for h in range(options.view_headings):  # the ring turned by ψ_h, one sweep each
+        psi = 2 * math.pi * h / options.view_headings
+        c, s = math.cos(psi), math.sin(psi)
+        turned = np.column_stack(
+            [
+                c * mounts[:, 0] - s * mounts[:, 1],
+                s * mounts[:, 0] + c * mounts[:, 1],
+                mounts[:, 2] + psi,
+            ]
+        )
+        out.append((turned, 1))
+    return out
+
+
 def view_templates(
     viewpoints: FloatArray, segments: FloatArray, options: LemOptions
 ) -> tuple[npt.NDArray[np.uint16], npt.NDArray[np.uint16], npt.NDArray[np.uint16]]:
@@ -398,16 +425,19 @@ def view_templates(
         options: The LEM options (template, circle model, sweep model, ``K``).
 
     Returns:
-        ``(ring (V, D/2+1), rows (V, K/2, D), cols (V, K/2, D))`` counts.
+        ``(ring (V·n, D/2+1), rows (V·n, K/2, D), cols (V·n, K/2, D))`` counts, ``n`` =
+        :func:`views_per_viewpoint` templates per viewpoint, viewpoint by viewpoint.
     """
     from smartloc_lem.clem import ClemOptions, build_clem
     from smartloc_lem.rpt import ring_index
 
     size = options.template.size
     ring_of, _ = ring_index(size)
-    mounts = options.view_mount_poses()
+    sweeps = _sweeps(options)
     rings, rows, cols = [], [], []
-    for x, y in viewpoints:
+    for (x, y), (mounts, headings) in (
+        (p, sweep) for p in viewpoints for sweep in sweeps
+    ):  # viewpoint by viewpoint, each with its sweeps
         pts, rr = sonar_view(
             segments,
             (float(x), float(y)),
@@ -417,7 +447,7 @@ def view_templates(
             specular_deg=options.view_specular_deg,
             max_range=options.sensor_range_m,
             mounts=mounts,
-            headings=options.view_headings,
+            headings=headings,
         )
         feats = build_clem(pts, rr, options, ClemOptions())
         start = (float(pts[:, 0].mean()), float(pts[:, 1].mean())) if len(pts) else (0.0, 0.0)

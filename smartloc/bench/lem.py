@@ -477,6 +477,7 @@ def run_lem_bench(
             ),
             "template_ring": describe_ring(opts.view_mount_poses()),
             "view_headings": opts.view_headings if opts.view_mounts is not None else None,
+            "view_heading_pooling": opts.view_heading_pooling if opts.view_mounts else None,
             "icp": icp,
             "ring_mismatch": mismatch,
         },
@@ -522,6 +523,9 @@ def run_lem_bench(
 @click.option("--view-headings", type=click.IntRange(min=1), default=None,
               help="Robot headings pooled per viewpoint template for a mounted ring "
                    "[default: LemOptions' 24].")  # fmt: skip
+@click.option("--view-heading-pooling", type=click.Choice(["union", "separate"]), default=None,
+              help="A mounted ring's headings: one template from their union, or one each "
+                   "[default: union].")  # fmt: skip
 @click.option("--icp/--no-icp", default=True, show_default=True,
               help="Run the ICP baseline in the sweep (--no-icp: LEM only, faster).")  # fmt: skip
 @click.option("--seed", type=int, default=0, show_default=True)
@@ -541,6 +545,7 @@ def command(
     sonar_file: Path | None,
     view_ring: str,
     view_headings: int | None,
+    view_heading_pooling: str | None,
     icp: bool,
     seed: int,
     fmt: str,
@@ -566,6 +571,8 @@ def command(
     ring: dict[str, Any] = {"view_mounts": mounts if view_ring == "trials" else None}
     if view_headings is not None:
         ring["view_headings"] = view_headings
+    if view_heading_pooling is not None:
+        ring["view_heading_pooling"] = view_heading_pooling
     options = LemOptions(tlem_source=source, viewpoint_spacing_m=spacing_m, **ring)
     trial_options = TrialOptions(sonar_mounts=mounts)
     result = run_lem_bench(

@@ -153,6 +153,40 @@ def test_more_headings_pool_a_wider_sweep_of_an_uneven_ring() -> None:
     np.testing.assert_array_equal(many[1][: len(one[1])], one[1])
 
 
+def test_separate_headings_give_one_template_per_heading() -> None:
+    """``separate``: heading ``h``'s template is the one-heading sweep of the ring turned by
+    ``ψ_h``; heading 0's is the one-heading union template."""
+    vps, segs = _room()
+    base = {"rotations": 8, "view_mounts": PIONEER}
+    sep = LemOptions(**base, view_headings=3, view_heading_pooling="separate")
+    counts = view_templates(vps[:2], segs, sep)
+    assert counts[0].shape[0] == 6
+    one = view_templates(vps[:2], segs, LemOptions(**base, view_headings=1))
+    for c, o in zip(counts, one, strict=True):
+        np.testing.assert_array_equal(c[::3], o)
+    # the union of 3 headings is the three turned rings' one-heading sweeps, in turn
+    kw = {"cone_deg": 15.0, "rays_per_cone": 5, "specular_deg": 60.0, "max_range": 5.0}
+    parts = []
+    for h in range(3):
+        psi = 2 * math.pi * h / 3
+        c, s = math.cos(psi), math.sin(psi)
+        m = pioneer_mounts()
+        turned = np.column_stack(
+            [c * m[:, 0] - s * m[:, 1], s * m[:, 0] + c * m[:, 1], m[:, 2] + psi]
+        )
+        parts.append(sonar_view(segs, tuple(vps[0]), beams=360, mounts=turned, **kw))
+    union = sonar_view(segs, tuple(vps[0]), beams=360, mounts=pioneer_mounts(), headings=3, **kw)
+    np.testing.assert_allclose(union[0], np.vstack([q[0] for q in parts]), atol=1e-9)
+    np.testing.assert_allclose(union[1], np.concatenate([q[1] for q in parts]), atol=1e-9)
+    geometry = MapGeometry("box", SQUARE_WALLS, (("A", SQUARE),))
+    built = build_lemset(
+        geometry, sep.model_copy(update={"viewpoint_spacing_m": 1.5}), np.random.default_rng(0)
+    )
+    n = len(grid_viewpoints(SQUARE, SQUARE_WALLS, 1.5, 0.3))
+    assert len(built.views) == 3 * n
+    np.testing.assert_array_equal(built.views.points[::3], built.views.points[1::3])
+
+
 def test_view_mounts_must_list_sonars() -> None:
     with pytest.raises(ValidationError, match="view_mounts lists no sonars"):
         LemOptions(view_mounts=())
