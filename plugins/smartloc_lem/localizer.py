@@ -130,12 +130,13 @@ class LemLocalizerOptions(BaseModel):
     ring_tolerance_deg: float = Field(
         2.0, ge=0, description="...and face this far from its heading, degrees [G]."
     )
-    ring_mismatch: Literal["error", "warn"] = Field(
-        "error",
+    ring_mismatch: Literal["warn", "error"] = Field(
+        "warn",
         description=(
             "Readings of another sonar ring than the LEM set's templates were drawn with:"
-            " 'error' raises a PluginError once (a LocalizerFault) and ignores those readings;"
-            " 'warn' logs a warning once and uses them."
+            " 'warn' logs a warning once and matches them (a Pioneer ring against the centre"
+            " ring's set measured 97.0 % top-1 either way, docs/lem.md); 'error' raises a"
+            " PluginError once (a LocalizerFault) and ignores those readings."
         ),
     )
 
@@ -187,6 +188,8 @@ class LemLocalizer:
         ``mounts[i] ⊕ (range, 0)`` in the robot frame at the reading's time, carried into the
         odom frame by the odometry pose of that time (the frame's, when the reading has none).
         Returns at or beyond the reading's ``max_range`` or ``sonar_max_range_m`` are dropped.
+        The first reading of each ring is checked against the ring the set's templates were
+        drawn with (:meth:`_ring_matches`, ``ring_mismatch``).
         """
         self._travel += math.hypot(motion.x, motion.y)
         self._odom = frame.odometry.as_array()
@@ -236,7 +239,9 @@ class LemLocalizer:
         )
         if self.options.ring_mismatch == "warn":
             self._ring_ok = np.array(mounts)
-            self._log.warning("%s; matching them anyway (ring_mismatch: warn)", message)
+            self._log.warning(
+                "%s; matching them anyway (ring_mismatch: warn; error refuses them)", message
+            )
             return True
         self._ring_bad = np.array(mounts)
         raise PluginError(message + "; its readings are ignored")

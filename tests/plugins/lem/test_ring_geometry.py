@@ -259,7 +259,7 @@ def _held(loc: LemLocalizer) -> int:
 
 
 def test_pioneer_readings_against_the_centre_ring_set_are_refused_once(even_set: LemSet) -> None:
-    loc = LemLocalizer(LemLocalizerOptions(lemset="box.npz"), even_set)
+    loc = LemLocalizer(LemLocalizerOptions(lemset="box.npz", ring_mismatch="error"), even_set)
     with pytest.raises(PluginError) as err:
         loc.predict(Pose2D(0.0, 0.0, 0.0), _frame(pioneer_mounts()))
     text = str(err.value)
@@ -278,7 +278,7 @@ def test_pioneer_readings_against_the_centre_ring_set_are_refused_once(even_set:
 
 
 def test_the_set_s_own_ring_is_matched_and_a_moved_sonar_is_named(pioneer_set: LemSet) -> None:
-    loc = LemLocalizer(LemLocalizerOptions(lemset="p.npz"), pioneer_set)
+    loc = LemLocalizer(LemLocalizerOptions(lemset="p.npz", ring_mismatch="error"), pioneer_set)
     loc.predict(Pose2D(0.0, 0.0, 0.0), _frame(pioneer_mounts()))
     assert _held(loc) == 1
     loc.update(NO_SCAN, None)
@@ -288,23 +288,27 @@ def test_the_set_s_own_ring_is_matched_and_a_moved_sonar_is_named(pioneer_set: L
     with pytest.raises(PluginError, match=r"1 of the 16 sonars differ, first sonar 3: 0\.050 m"):
         loc.predict(Pose2D(0.0, 0.0, 0.0), _frame(moved, 0.1))
     with pytest.raises(PluginError, match="the readings have 16 sonars, the set's ring 8"):
-        LemLocalizer(LemLocalizerOptions(lemset="p.npz"), _box_viewpoint_set(PIONEER[:8])).predict(
-            Pose2D(0.0, 0.0, 0.0), _frame(pioneer_mounts())
-        )
+        LemLocalizer(
+            LemLocalizerOptions(lemset="p.npz", ring_mismatch="error"),
+            _box_viewpoint_set(PIONEER[:8]),
+        ).predict(Pose2D(0.0, 0.0, 0.0), _frame(pioneer_mounts()))
     with pytest.raises(PluginError, match="an even ring of 16 at the robot's centre"):
         loc.predict(Pose2D(0.0, 0.0, 0.0), _frame(even_sonar_ring(16), 0.2))
 
 
-def test_warn_logs_the_mismatch_once_and_matches_anyway(
+def test_by_default_the_mismatch_is_warned_about_once_and_matched_anyway(
     even_set: LemSet, caplog: pytest.LogCaptureFixture
 ) -> None:
     log = logging.getLogger("test.lem.ring")
-    loc = LemLocalizer(LemLocalizerOptions(lemset="b.npz", ring_mismatch="warn"), even_set, log)
+    loc = LemLocalizer(LemLocalizerOptions(lemset="b.npz"), even_set, log)
     with caplog.at_level(logging.WARNING, logger="test.lem.ring"):
         for k in range(3):
             loc.predict(Pose2D(0.0, 0.0, 0.0), _frame(pioneer_mounts(), 0.1 * k))
     warnings = [r for r in caplog.records if r.name == "test.lem.ring"]
-    assert len(warnings) == 1 and "ring_mismatch: warn" in warnings[0].getMessage()
+    assert len(warnings) == 1
+    message = warnings[0].getMessage()
+    assert "ring_mismatch: warn" in message and "an even ring at the robot's centre" in message
+    assert "smartloc lem build WORLD" in message
     assert _held(loc) == 3
 
 
