@@ -472,7 +472,7 @@ def describe_ring(mounts: npt.ArrayLike | None) -> str:
         (0.069, 0.136, 90), ..."``.
     """
     if mounts is None:
-        return "an even ring at the robot's centre (LemOptions.view_mounts none)"
+        return "an even ring at the robot's centre: LemOptions.view_mounts none"
     m = np.asarray(mounts, dtype=np.float64).reshape(-1, 3)
     if _is_centred_even(m, 1e-6, 1e-6):
         return f"an even ring of {len(m)} at the robot's centre"

@@ -452,3 +452,20 @@ def test_bench_lem_takes_the_ring_for_trials_and_templates(tmp_path: Path) -> No
     data = json.loads(res.stdout)
     assert data["params"]["template_ring"].startswith("an even ring at the robot's centre")
     assert "from the centre" in data["params"]["ring_mismatch"]
+
+
+def test_the_warning_shown_in_the_docs_is_the_real_one(
+    even_set: LemSet, caplog: pytest.LogCaptureFixture
+) -> None:
+    import dataclasses
+    import re
+
+    doc = (Path(__file__).resolve().parents[3] / "docs" / "lem.md").read_text(encoding="utf-8")
+    (shown,) = re.findall(r"```\n(lem: the sonar readings' ring .*?)\n```", doc, re.S)
+    office = dataclasses.replace(even_set, name="office_floor")
+    log = logging.getLogger("test.lem.ring.docs")
+    loc = LemLocalizer(LemLocalizerOptions(lemset="office.npz"), office, log)
+    with caplog.at_level(logging.WARNING, logger="test.lem.ring.docs"):
+        loc.predict(Pose2D(0.0, 0.0, 0.0), _frame(pioneer_mounts()))
+    (record,) = [r for r in caplog.records if r.name == "test.lem.ring.docs"]
+    assert record.getMessage() == shown
