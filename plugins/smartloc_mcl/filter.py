@@ -548,11 +548,20 @@ class MonteCarloLocalizer:
         ``tracking_samples``); the regime itself is kept, and so is a start at a known pose
         no longer held (the net asked for this belief explicitly). With
         ``seeded_injection_share`` > 0 the region also stays the favoured search space of
-        global-mode injection until the filter next switches to tracking.
+        global-mode injection until the filter next switches to tracking. With
+        ``seed_keep`` > 0 that share of the samples is drawn from the belief before the
+        seeding (by weight), so a belief that was converging on its own competes with the
+        region instead of being replaced by it.
         """
         o = self.options
         n = o.global_samples if self.mode == "global" else o.tracking_samples
-        self.particles = uniform_in_polygon(region.polygon, n, self.rng, self.grid)
+        keep = round(o.seed_keep * n)
+        fresh = uniform_in_polygon(region.polygon, n - keep, self.rng, self.grid)
+        if keep:
+            particles, w = self._belief()
+            kept = particles[low_variance_resample(w, keep, self.rng)]
+            fresh = np.vstack([kept, fresh])
+        self.particles = fresh
         self.weights = np.full(n, 1.0 / n)
         if o.seeded_injection_share > 0.0:
             self._region = np.asarray(region.polygon, dtype=np.float64)

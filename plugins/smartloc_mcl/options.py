@@ -98,6 +98,15 @@ class MclOptions(BaseModel):
         "(1 = off), so one scan cannot collapse the samples onto a look-alike place; the "
         "belief narrows only as consecutive scans agree [G].",
     )
+    seed_keep: float = Field(
+        0.0,
+        ge=0,
+        lt=1,
+        description="At a region seeding, the share of the samples drawn from the belief "
+        "before it (by weight) instead of inside the region, so a belief converging on its "
+        "own competes with a wrongly located region instead of being replaced; 0 = all "
+        "samples inside the region [G].",
+    )
     seeded_tempering: float | None = Field(
         None,
         gt=0,

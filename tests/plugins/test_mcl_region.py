@@ -162,3 +162,17 @@ def test_seeded_tempering_replaces_global_tempering_only_while_a_region_is_held(
     assert mcl._tempering() == 0.9
     mcl.anchor(Pose2D(2.0, 2.0, 0.0), np.diag([0.01, 0.01, 0.01]))
     assert mcl._tempering() == 0.2
+
+
+def test_seed_keep_draws_that_share_from_the_belief_before_the_seeding() -> None:
+    grid = _room()
+    opts = MclOptions(global_samples=2000, tracking_samples=150, seed_keep=0.25)
+    mcl = MonteCarloLocalizer(opts, SetupContext(rng=np.random.default_rng(6), world_map=grid))
+    # a belief converged on one pose outside the L: all the kept samples come from it
+    mcl.particles = np.tile([8.0, 4.0, 0.5], (2000, 1))
+    mcl.weights = np.full(2000, 1.0 / 2000)
+    assert mcl.seed_in_region(Region("office_3", L_SHAPE)) == 2000
+    at_belief = np.all(mcl.particles == [8.0, 4.0, 0.5], axis=1)
+    assert at_belief.sum() == 500
+    assert point_in_polygon(mcl.particles[~at_belief, :2], L_SHAPE).all()
+    assert mcl.weights.sum() == pytest.approx(1.0)
