@@ -134,9 +134,9 @@ class LemLocalizerOptions(BaseModel):
         "warn",
         description=(
             "Readings of another sonar ring than the LEM set's templates were drawn with:"
-            " 'warn' logs a warning once and matches them (a Pioneer ring against the centre"
-            " ring's set measured 97.0 % top-1 either way, docs/lem.md); 'error' raises a"
-            " PluginError once (a LocalizerFault) and ignores those readings."
+            " 'warn' logs a warning once and matches them (Pioneer readings matched the centre"
+            " ring's set as well as their own ring's on office_floor, docs/lem.md); 'error'"
+            " raises a PluginError once (a LocalizerFault) and ignores those readings."
         ),
     )
 
