@@ -463,6 +463,10 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
     ids, polys, feats, rasters, rings, rows, cols, evrs, scans = ([] for _ in range(9))
     centroids, centres = [], []
     v_owner, v_points, v_ring, v_rows, v_cols = ([] for _ in range(5))
+    mounts = options.view_mount_poses()
+    # the robot's centre is no closer to a wall than its farthest sonar (which is on its body)
+    reach = 0.0 if mounts is None else float(np.hypot(mounts[:, 0], mounts[:, 1]).max())
+    clearance = max(options.viewpoint_clearance_m, reach)
     for cid, poly_in in geometry.cells:
         poly = np.asarray(poly_in, dtype=np.float64)
         if options.tlem_source == "visible":
@@ -496,9 +500,7 @@ def build_lemset(geometry: MapGeometry, options: LemOptions, rng: np.random.Gene
         del centroid
         j = len(ids) - 1
         if options.tlem_source == "viewpoints":
-            vps = grid_viewpoints(
-                poly, all_segments, options.viewpoint_spacing_m, options.viewpoint_clearance_m
-            )
+            vps = grid_viewpoints(poly, all_segments, options.viewpoint_spacing_m, clearance)
             vr, vrows, vcols = view_templates(vps, all_segments, options)
             vps = np.repeat(vps, views_per_viewpoint(options), axis=0)
         else:  # the subdivision's TLEM is its one template

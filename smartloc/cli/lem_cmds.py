@@ -103,6 +103,12 @@ def build(
     if size % 2:
         raise click.BadParameter(f"the template side must be even, got {size}", param_hint="--size")
     mounts = read_sonar_ring(sonar_file) if sonar_file is not None else None
+    if sonar_file is not None and source != "viewpoints":
+        raise click.BadParameter(
+            f"the sonar ring draws the viewpoint templates; --source {source} does not use it"
+            " (leave --sonar-mounts out, or build --source viewpoints)",
+            param_hint="--sonar-mounts",
+        )
     if view_headings is not None and mounts is None:
         raise click.BadParameter(
             "only a mounted ring is swept at several headings; give --sonar-mounts with a ring"

@@ -187,6 +187,22 @@ def test_separate_headings_give_one_template_per_heading() -> None:
     np.testing.assert_array_equal(built.views.points[::3], built.views.points[1::3])
 
 
+def test_viewpoints_keep_the_ring_s_reach_from_the_walls() -> None:
+    """Grid 0.2, 0.6, ..., 3.8 m: 0.3 m clearance keeps 0.6..3.4 (8 x 8); sonars 0.7 m from
+    the centre keep 1.0..3.0 (6 x 6)."""
+    ahead, behind = (0.7, 0.0, 0.0), (-0.7, 0.0, 180.0)
+    wide = tuple(SonarMount(x_m=x, y_m=y, theta_deg=t) for x, y, t in (ahead, behind))
+    opts = LemOptions(
+        rotations=8, samples=5, viewpoint_spacing_m=0.4, template=TemplateOptions(size=64),
+        view_mounts=wide, view_headings=2,
+    )  # fmt: skip
+    geometry = MapGeometry("box", SQUARE_WALLS, (("A", SQUARE),))
+    assert len(grid_viewpoints(SQUARE, SQUARE_WALLS, 0.4, 0.3)) == 8 * 8
+    pts = build_lemset(geometry, opts, np.random.default_rng(0)).views.points
+    assert len(pts) == 6 * 6
+    assert pts.min() == pytest.approx(1.0) and pts.max() == pytest.approx(3.0)
+
+
 def test_view_mounts_must_list_sonars() -> None:
     with pytest.raises(ValidationError, match="view_mounts lists no sonars"):
         LemOptions(view_mounts=())
@@ -421,6 +437,10 @@ def test_lem_build_draws_the_templates_with_the_given_ring(tmp_path: Path) -> No
     res = CliRunner().invoke(main, [*args, "--overwrite", "--view-headings", "6"])
     assert res.exit_code == 2 and "--sonar-mounts" in res.output
     assert "Traceback" not in res.output
+    res = CliRunner().invoke(
+        main, [*args, "--overwrite", "--sonar-mounts", str(ring), "--source", "walls"]
+    )
+    assert res.exit_code == 2 and "--source walls does not use it" in res.output
     bad = _sim_file(tmp_path, "sonar: {mounts: []}\n")
     res = CliRunner().invoke(main, [*args, "--overwrite", "--sonar-mounts", str(bad)])
     assert res.exit_code == 2 and "Traceback" not in res.output
