@@ -24,6 +24,7 @@ import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from smartloc.errors import ConfigError, Diagnostic
+from smartloc.filekinds import other_kind
 from smartloc.sim.geometry import (
     Shapes,
     clearance,
@@ -33,7 +34,7 @@ from smartloc.sim.geometry import (
     segments_from_polyline,
 )
 from smartloc.sim.subdivision import Cell, convex_subdivision
-from smartloc.yamlfile import load_model
+from smartloc.yamlfile import load_model, load_yaml, validate_located
 
 __all__ = [
     "Arc",
@@ -625,5 +626,12 @@ def load_world(name_or_path: str | Path) -> SimWorld:
             file=text,
             hint="bundled worlds: " + ", ".join(bundled_worlds()),
         )
-    model = load_model(World, path, filename=text, checks=world_checks)
+    doc = load_yaml(path, filename=text, error_cls=ConfigError, defer_duplicates=True)
+    try:
+        model = validate_located(World, doc, error_cls=ConfigError, checks=world_checks)
+    except ConfigError as exc:  # a net, a robot config, ...: the first problem says so
+        wrong_kind = other_kind(doc.data, "world", file=text)
+        if wrong_kind is None:
+            raise
+        raise ConfigError([wrong_kind, *exc.diagnostics]) from None
     return build_world(model, source=text)
