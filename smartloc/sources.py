@@ -29,7 +29,7 @@ from typing import Any, Literal, Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 
-from smartloc.errors import InputFileError
+from smartloc.errors import Diagnostic, InputFileError
 from smartloc.io.records import LaserScan, OdometryReading, SonarReading, TruePose, even_sonar_ring
 from smartloc.se2 import Pose2D
 
@@ -439,7 +439,8 @@ def read_frames_jsonl(path: str | Path) -> Iterator[Frame]:
         raise InputFileError.single(
             f"cannot read the frame file: {exc.strerror or exc}",
             file=name,
-            hint="check the path in the config's source block",
+            hint="check the path (a robot config's source block reads a relative path from"
+            " the config file's folder)",
         ) from exc
     try:
         last_time = -math.inf
@@ -547,11 +548,15 @@ class RecordedSource:
         path: The recorded file.
         start: Index of the first frame to replay (skip the ones before).
         limit: Replay at most this many frames (``None``: all).
+        missing: The problem reported when ``path`` is not there, raised by ``frames()``
+            (the ``recorded`` source names the option and the config folder a relative path
+            was read from); ``None``: each reader's own "not found" message.
     """
 
     path: Path
     start: int = 0
     limit: int | None = None
+    missing: Diagnostic | None = None
     _closed: bool = field(default=False, init=False, repr=False)
 
     @property
@@ -568,6 +573,8 @@ class RecordedSource:
         return "cmu" if self.path.is_file() and looks_like_cmu(self.path) else "carmen"
 
     def _all_frames(self) -> Iterator[Frame]:
+        if self.missing is not None and not self.path.exists():  # a ROS 2 bag is a folder
+            raise InputFileError([self.missing])
         kind = self.kind
         if kind == "jsonl":
             return read_frames_jsonl(self.path)

@@ -29,7 +29,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
 
-from smartloc.errors import ConfigError, PluginError
+from smartloc.errors import ConfigError, Diagnostic, PluginError
 from smartloc.filekinds import other_kind
 from smartloc.hookspecs import (
     Estimate,
@@ -197,7 +197,17 @@ class RecordedOptions(BaseModel):
 
 def _create_recorded(options: RecordedOptions, context: SetupContext) -> InputSource:
     path = _resolve(context.base_dir, options.path)
-    return RecordedSource(path, start=options.start, limit=options.limit)
+    missing = Diagnostic(
+        message=f"recorded file not found (source options.path {options.path!r})",
+        file=str(path),
+        hint=(
+            "check the path in the config's source block"
+            if Path(options.path).is_absolute()
+            else "a relative path is read from the robot config's folder,"
+            f" {context.base_dir.resolve()}, not from where you run"
+        ),
+    )
+    return RecordedSource(path, start=options.start, limit=options.limit, missing=missing)
 
 
 @hookimpl
