@@ -70,10 +70,16 @@ def _story_table(story: Any, records: tuple[dict[str, Any], ...]) -> Table:
     for i, c in enumerate(story.crowds):
         tag = f"crowd {i + 1}" if len(story.crowds) > 1 else "crowd"
         table.add_row(f"{tag} gathers", at(c.start_cycle))
-        table.add_row("  Obstacles", at(c.obstacles))
-        table.add_row(f'  "{c.said or "Please move back."}"', at(c.move_back))
-        table.add_row("  update skipped", at(c.update_skipped))
-        table.add_row("  odometry pose", at(c.odometry_pose))
+        steps = [
+            ("  Obstacles", c.obstacles),
+            (f'  "{c.said or "Please move back."}"', c.move_back),
+            ("  update skipped", c.update_skipped),
+            ("  odometry pose", c.odometry_pose),
+        ]
+        # in the order they happened (the odometry pose often comes first: localization
+        # fails as the crowd gathers, before the corruption is high enough for Obstacles)
+        for label, cycle in sorted(steps, key=lambda s: (s[1] is None, s[1] or 0)):
+            table.add_row(label, at(cycle))
         table.add_row(f"{tag} leaves", at(c.end_cycle))
         table.add_row("  normal localization again", at(c.normal_again))
         table.add_row("  absolute again", at(c.absolute_again))

@@ -72,3 +72,37 @@ def test_unknown_world_exits_2(tmp_path: Path) -> None:
     result = CliRunner().invoke(main, ["demo", "--world", "atlantis", "--out", str(tmp_path / "r")])
     assert result.exit_code == 2
     assert "atlantis" in result.output and "exhibition_hall" in result.output
+
+
+def test_the_crowd_steps_are_listed_in_the_order_they_happened() -> None:
+    from types import SimpleNamespace
+
+    from rich.console import Console
+
+    from smartloc.cli.demo_cmd import _story_table
+
+    crowd = SimpleNamespace(
+        start_cycle=120,
+        obstacles=208,
+        said="Please move back.",
+        move_back=208,
+        update_skipped=209,
+        odometry_pose=155,  # localization failed as the crowd gathered, before Obstacles
+        end_cycle=400,
+        normal_again=446,
+        absolute_again=None,
+    )
+    story = SimpleNamespace(
+        lem=None,
+        start=SimpleNamespace(first_locsucc=1, first_right_absolute=1),
+        crowds=(crowd,),
+        kidnaps=(),
+    )
+    records = tuple({"cycle": c, "time": c / 10} for c in range(500))
+    console = Console(width=120, record=True)
+    console.print(_story_table(story, records))
+    text = console.export_text()
+    labels = ["crowd gathers", "odometry pose", "Obstacles", "Please move back.", "update skipped"]
+    positions = [text.index(label) for label in labels]
+    assert positions == sorted(positions)
+    assert text.index("absolute again") > text.index("normal localization again")
