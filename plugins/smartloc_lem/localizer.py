@@ -40,6 +40,7 @@ from smartloc.hookspecs import (
 )
 from smartloc.io.records import LaserScan
 from smartloc.se2 import Pose2D, inverse, transform_points
+from smartloc.sim.sensors import SonarMount
 from smartloc.sources import Frame
 from smartloc_lem.bayes import (
     BayesOptions,
@@ -48,7 +49,7 @@ from smartloc_lem.bayes import (
     transition_matrix,
     update,
 )
-from smartloc_lem.lemset import LemSet, load_lemset
+from smartloc_lem.lemset import LemOptions, LemSet, load_lemset
 from smartloc_lem.match import match
 from smartloc_lem.views import describe_ring, ring_mismatch
 
@@ -84,6 +85,25 @@ class LemLocalizerOptions(BaseModel):
     )
     build_seed: int = Field(
         0, ge=0, description="Seed of the LEM set built from 'world' (as 'lem build --seed')."
+    )
+    view_mounts: tuple[SonarMount, ...] | None = Field(
+        None,
+        min_length=1,
+        description=(
+            "With 'world': the robot's sonar ring the viewpoint templates are drawn with, each"
+            " sonar's mounting pose {x_m, y_m, theta_deg} in the robot frame (the simulator's"
+            " sonar.mounts; as 'lem build --sonar-mounts'); none: the even ring at the"
+            " robot's centre [G]."
+        ),
+    )
+    view_headings: int | None = Field(
+        None,
+        ge=1,
+        description=(
+            "With view_mounts: robot headings, evenly spread, whose sweeps of the ring are"
+            " pooled into each viewpoint's template (as 'lem build --view-headings');"
+            " none: LemOptions' 24 [G, measured: docs/lem.md]."
+        ),
     )
     cache: bool = Field(
         True,
@@ -147,7 +167,28 @@ class LemLocalizerOptions(BaseModel):
                 "give exactly one of 'lemset' (a file from 'smartloc lem build') and 'world'"
                 " (a world whose LEM set is built at start-up)"
             )
+        if self.world is None and (self.view_mounts, self.view_headings) != (None, None):
+            raise ValueError(
+                "view_mounts and view_headings shape the LEM set built from 'world'; a"
+                " 'lemset' file keeps the ring it was built with (rebuild it with 'smartloc"
+                " lem build WORLD --out SET.npz --sonar-mounts SIM.yaml', or give 'world')"
+            )
+        if self.view_headings is not None and self.view_mounts is None:
+            raise ValueError(
+                "view_headings needs view_mounts: only a mounted ring is swept at several"
+                " headings (the even ring at the centre is the same at every heading)"
+            )
         return self
+
+    def world_lem_options(self) -> LemOptions:
+        """The options the LEM set of ``world`` is built with (the ring ones set, else defaults).
+
+        ``lem build WORLD --sonar-mounts SIM.yaml --view-headings N`` builds with the same.
+        """
+        return LemOptions(
+            view_mounts=self.view_mounts,
+            **({} if self.view_headings is None else {"view_headings": self.view_headings}),
+        )
 
 
 class LemLocalizer:
@@ -235,7 +276,8 @@ class LemLocalizer:
             f" set {self.lemset.name!r} was drawn with ({describe_ring(opts.view_mount_poses())}):"
             f" {wrong}. Rebuild the set with the robot's ring: smartloc lem build WORLD --out"
             " SET.npz --sonar-mounts SIM.yaml (the sonar: block of 'smartloc sim --options')"
-            " and give it as 'lemset' (docs/lem.md, 'The sonar ring of the templates')"
+            " and give it as 'lemset', or give a 'world:' localizer the ring as 'view_mounts'"
+            " (docs/lem.md, 'The sonar ring of the templates')"
         )
         if self.options.ring_mismatch == "warn":
             self._ring_ok = np.array(mounts)
@@ -342,6 +384,7 @@ def world_lemset(
     build_seed: int = 0,
     base_dir: Path | None = None,
     cache_dir: Path | None = None,
+    options: LemOptions | None = None,
 ) -> LemSet:
     """The LEM set of a world's subdivisions, built as ``smartloc lem build`` builds it.
 
@@ -350,7 +393,11 @@ def world_lemset(
         build_seed: The build's seed (``lem build --seed``).
         base_dir: Folder a relative world file resolves against (default: the current one).
         cache_dir: Read the set from this LEM set cache when it is there, else build it and
-            store it there (:mod:`smartloc_lem.cache`); ``None`` always builds.
+            store it there (:mod:`smartloc_lem.cache`; the key covers ``options``); ``None``
+            always builds.
+        options: How the set is built (e.g. the robot's sonar ring,
+            :meth:`LemLocalizerOptions.world_lem_options`); ``None``: the default
+            :class:`~smartloc_lem.lemset.LemOptions`, as ``lem build`` without options.
 
     Returns:
         The LEM set.
@@ -359,16 +406,38 @@ def world_lemset(
         ConfigError: The world cannot be loaded.
         PluginError: The world has no subdivisions.
     """
-    from smartloc_lem.cache import cached_world_lemset
+    from smartloc_lem.cache import cached_lemset, cached_world_lemset
 
-    return cached_world_lemset(world_name, build_seed, base_dir, cache_dir).lemset
+    if options is None or options == LemOptions():
+        return cached_world_lemset(world_name, build_seed, base_dir, cache_dir).lemset
+    from smartloc.bench import lem as bench_lem
+    from smartloc.sim.world import load_world
+
+    # as cached_world_lemset, with the options given
+    candidate = Path(world_name)
+    if not candidate.is_absolute():
+        candidate = (base_dir if base_dir is not None else Path.cwd()) / candidate
+    world = load_world(candidate if candidate.is_file() else world_name)
+    if not world.cells:
+        raise PluginError(
+            f"lem: world {world.name!r} has no convex subdivisions; add a 'subdivisions:'"
+            " block to the world file (docs/simulator.md) or give a LEM set file as 'lemset'"
+        )
+
+    def build() -> LemSet:
+        lemset: LemSet = bench_lem.lemset_for_world(world, build_seed, options)
+        return lemset
+
+    geometry = bench_lem.world_geometry(world)
+    return cached_lemset(geometry, options, build_seed, cache_dir, build).lemset
 
 
 def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> LemLocalizer:
     """Factory of the ``lem`` localizer.
 
     Loads the LEM set file ``lemset`` (relative to the config's folder), or the LEM set of
-    ``world``: from the LEM set cache (``cache``, ``cache_dir``), else built at start-up.
+    ``world`` with the ring options (``view_mounts``, ``view_headings``): from the LEM set
+    cache (``cache``, ``cache_dir``), else built at start-up.
 
     Raises:
         LemSetFileError: The LEM set file is missing or damaged.
@@ -379,7 +448,13 @@ def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> Lem
         from smartloc_lem.cache import resolve_cache_dir
 
         cache_dir = resolve_cache_dir(options.cache, options.cache_dir, context.base_dir)
-        lemset = world_lemset(options.world, options.build_seed, context.base_dir, cache_dir)
+        lemset = world_lemset(
+            options.world,
+            options.build_seed,
+            context.base_dir,
+            cache_dir,
+            options.world_lem_options(),
+        )
         return LemLocalizer(options, lemset, context.log)
     path = Path(str(options.lemset))
     if not path.is_absolute():
