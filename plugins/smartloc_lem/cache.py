@@ -281,6 +281,7 @@ def cached_world_lemset(
     build_seed: int = 0,
     base_dir: Path | None = None,
     cache_dir: Path | None = None,
+    options: LemOptions | None = None,
 ) -> CachedLemSet:
     """The LEM set of a world's subdivisions, as ``smartloc lem build`` builds it, cached.
 
@@ -289,6 +290,8 @@ def cached_world_lemset(
         build_seed: The build's seed (``lem build --seed``).
         base_dir: Folder a relative world file resolves against (default: the current one).
         cache_dir: The cache folder (:func:`resolve_cache_dir`); ``None`` builds every time.
+        options: How the set is built (the key covers them); ``None``: the defaults, as
+            ``lem build`` without options.
 
     Returns:
         The set, its cache file and whether it was loaded.
@@ -311,12 +314,14 @@ def cached_world_lemset(
         )
 
     def build() -> LemSet:
-        lemset: LemSet = bench_lem.lemset_for_world(world, build_seed)
-        return lemset
+        if options is None:
+            built: LemSet = bench_lem.lemset_for_world(world, build_seed)
+        else:
+            built = bench_lem.lemset_for_world(world, build_seed, options)
+        return built
 
-    return cached_lemset(
-        bench_lem.world_geometry(world), LemOptions(), build_seed, cache_dir, build
-    )
+    key_options = LemOptions() if options is None else options
+    return cached_lemset(bench_lem.world_geometry(world), key_options, build_seed, cache_dir, build)
 
 
 def clear_cache(cache_dir: Path) -> int:

@@ -406,30 +406,11 @@ def world_lemset(
         ConfigError: The world cannot be loaded.
         PluginError: The world has no subdivisions.
     """
-    from smartloc_lem.cache import cached_lemset, cached_world_lemset
+    from smartloc_lem.cache import cached_world_lemset
 
     if options is None or options == LemOptions():
-        return cached_world_lemset(world_name, build_seed, base_dir, cache_dir).lemset
-    from smartloc.bench import lem as bench_lem
-    from smartloc.sim.world import load_world
-
-    # as cached_world_lemset, with the options given
-    candidate = Path(world_name)
-    if not candidate.is_absolute():
-        candidate = (base_dir if base_dir is not None else Path.cwd()) / candidate
-    world = load_world(candidate if candidate.is_file() else world_name)
-    if not world.cells:
-        raise PluginError(
-            f"lem: world {world.name!r} has no convex subdivisions; add a 'subdivisions:'"
-            " block to the world file (docs/simulator.md) or give a LEM set file as 'lemset'"
-        )
-
-    def build() -> LemSet:
-        lemset: LemSet = bench_lem.lemset_for_world(world, build_seed, options)
-        return lemset
-
-    geometry = bench_lem.world_geometry(world)
-    return cached_lemset(geometry, options, build_seed, cache_dir, build).lemset
+        options = None  # the default set, keyed and built exactly as 'lem build' without options
+    return cached_world_lemset(world_name, build_seed, base_dir, cache_dir, options).lemset
 
 
 def create_localizer(options: LemLocalizerOptions, context: SetupContext) -> LemLocalizer:

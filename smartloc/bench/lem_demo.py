@@ -148,7 +148,7 @@ def with_prebuilt_lemset(config: str | Path, registry: Any, folder: Path) -> Any
     from pydantic import ValidationError
 
     from smartloc_lem.cache import cached_world_lemset, resolve_cache_dir
-    from smartloc_lem.lemset import save_lemset
+    from smartloc_lem.lemset import LemOptions, save_lemset
     from smartloc_lem.localizer import LemLocalizerOptions
 
     path = Path(config)
@@ -165,14 +165,21 @@ def with_prebuilt_lemset(config: str | Path, registry: Any, folder: Path) -> Any
             if own.world is None:
                 continue
             cache_dir = resolve_cache_dir(own.cache, own.cache_dir, path.parent)
-            got = cached_world_lemset(own.world, own.build_seed, path.parent, cache_dir)
+            built_with = own.world_lem_options()
+            got = cached_world_lemset(
+                own.world,
+                own.build_seed,
+                path.parent,
+                cache_dir,
+                None if built_with == LemOptions() else built_with,
+            )
             file = folder / f"lemset_{i}.npz"
             if got.path is not None:
                 shutil.copyfile(got.path, file)
             else:
                 save_lemset(got.lemset, file)
-            options.pop("world")
-            options.pop("build_seed", None)
+            for key in ("world", "build_seed", "view_mounts", "view_headings"):
+                options.pop(key, None)  # the file holds the set they describe
             options["lemset"] = str(file.resolve())
             part["options"] = options
         return "LEM sets prebuilt"

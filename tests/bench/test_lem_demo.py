@@ -173,3 +173,39 @@ def test_lem_right_from_is_the_right_streak_that_lasts_until_the_first_locsucc()
         "right_at_first_step": None,
         "right_from": None,
     }
+
+
+ROOM = """\
+name: two_cells
+walls:
+  - {kind: polyline, closed: true, points: [[0, 0], [3, 0], [3, 2], [0, 2]]}
+  - {kind: polyline, points: [[1.5, 0], [1.5, 0.6]]}
+subdivisions:
+  - {id: W, polygon: [[0, 0], [1.5, 0], [1.5, 2], [0, 2]]}
+  - {id: E, polygon: [[1.5, 0], [3, 0], [3, 2], [1.5, 2]]}
+robot: {start: [0.7, 1.0, 0]}
+"""
+
+
+def test_the_prebuilt_set_is_drawn_with_the_localizers_sonar_ring(tmp_path: Path) -> None:
+    (tmp_path / "room.yaml").write_text(ROOM, encoding="utf-8")
+    office = yaml.safe_load(bundled_config_path("office_floor").read_text(encoding="utf-8"))
+    office["source"]["options"]["world"] = "room.yaml"
+    lem = next(p for p in office["localizers"] if p["plugin"] == "lem")
+    ring = [
+        {"x_m": 0.2, "y_m": 0.0, "theta_deg": 0.0},
+        {"x_m": 0.0, "y_m": 0.15, "theta_deg": 90.0},
+        {"x_m": -0.1, "y_m": 0.0, "theta_deg": 180.0},
+        {"x_m": 0.0, "y_m": -0.15, "theta_deg": -90.0},
+    ]
+    lem["options"].update(world="room.yaml", view_mounts=ring, view_headings=2, cache=False)
+    config = tmp_path / "robot.yaml"
+    config.write_text(yaml.safe_dump(office), encoding="utf-8")
+    loaded = with_prebuilt_lemset(config, build_registry(), tmp_path)
+    options = next(p for p in loaded.localizers if p.name == "lem").options
+    assert options.world is None and options.view_mounts is None
+    lemset = load_lemset(options.lemset)
+    assert list(lemset.ids) == ["W", "E"]
+    mounts = lemset.options.view_mounts
+    assert mounts is not None and [m.x_m for m in mounts] == [0.2, 0.0, -0.1, 0.0]
+    assert lemset.options.view_headings == 2

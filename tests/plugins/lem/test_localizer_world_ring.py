@@ -117,24 +117,26 @@ def test_world_set_is_drawn_with_the_ring_and_cached_under_it(
     assert len(list(cache.iterdir())) == 2
 
 
-def test_default_options_still_build_through_the_shared_world_builder(
+def test_both_builds_go_through_the_shared_world_builder_the_default_without_options(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     import smartloc_lem.cache as cache_module
 
-    calls: list[str] = []
+    calls: list[tuple[str, object]] = []
     real = cache_module.cached_world_lemset
 
     def spy(world_name: str, *args: object, **kwargs: object) -> object:
-        calls.append(world_name)
+        calls.append((world_name, args[3] if len(args) > 3 else kwargs.get("options")))
         return real(world_name, *args, **kwargs)  # type: ignore[arg-type]
 
     monkeypatch.setattr(cache_module, "cached_world_lemset", spy)
     _world(tmp_path)
     create_localizer(_options(), _ctx(tmp_path))
-    assert calls == ["room.yaml"]
+    assert calls == [("room.yaml", None)]  # keyed and built exactly as 'lem build' without options
     create_localizer(_options(view_mounts=list(_RING), view_headings=2), _ctx(tmp_path))
-    assert calls == ["room.yaml"]  # a ring goes through the localizer's own build
+    assert len(calls) == 2
+    ring = calls[1][1]
+    assert isinstance(ring, LemOptions) and ring.view_headings == 2 and ring.view_mounts
 
 
 def test_the_docs_example_is_valid_localizer_options() -> None:
