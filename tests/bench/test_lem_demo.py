@@ -23,6 +23,7 @@ from smartloc.demo import bundled_config_path, prepare_demo
 from smartloc.errors import ConfigError
 from smartloc.registry import build_registry
 from smartloc_lem.lemset import load_lemset
+from tests.plugins.lem.tiny_world import TWO_CELLS
 
 
 @pytest.fixture(scope="module")
@@ -175,20 +176,8 @@ def test_lem_right_from_is_the_right_streak_that_lasts_until_the_first_locsucc()
     }
 
 
-ROOM = """\
-name: two_cells
-walls:
-  - {kind: polyline, closed: true, points: [[0, 0], [3, 0], [3, 2], [0, 2]]}
-  - {kind: polyline, points: [[1.5, 0], [1.5, 0.6]]}
-subdivisions:
-  - {id: W, polygon: [[0, 0], [1.5, 0], [1.5, 2], [0, 2]]}
-  - {id: E, polygon: [[1.5, 0], [3, 0], [3, 2], [1.5, 2]]}
-robot: {start: [0.7, 1.0, 0]}
-"""
-
-
 def test_the_prebuilt_set_is_drawn_with_the_localizers_sonar_ring(tmp_path: Path) -> None:
-    (tmp_path / "room.yaml").write_text(ROOM, encoding="utf-8")
+    (tmp_path / "room.yaml").write_text(TWO_CELLS, encoding="utf-8")
     office = yaml.safe_load(bundled_config_path("office_floor").read_text(encoding="utf-8"))
     office["source"]["options"]["world"] = "room.yaml"
     lem = next(p for p in office["localizers"] if p["plugin"] == "lem")

@@ -24,17 +24,9 @@ from smartloc.sim.sensors import SonarMount
 from smartloc.sources import Frame
 from smartloc_lem.lemset import LemOptions
 from smartloc_lem.localizer import LemLocalizerOptions, create_localizer
+from tests.plugins.lem.tiny_world import TWO_CELLS
 
-_ROOM = """\
-name: two_cells
-walls:
-  - {kind: polyline, closed: true, points: [[0, 0], [3, 0], [3, 2], [0, 2]]}
-  - {kind: polyline, points: [[1.5, 0], [1.5, 0.6]]}
-subdivisions:
-  - {id: W, polygon: [[0, 0], [1.5, 0], [1.5, 2], [0, 2]]}
-  - {id: E, polygon: [[1.5, 0], [3, 0], [3, 2], [1.5, 2]]}
-robot: {start: [0.7, 1.0, 0]}
-"""
+_ROOM = TWO_CELLS
 
 #: Four sonars 0.2 m ahead of the centre and at the sides: not the even ring at the centre.
 _RING = (
