@@ -261,15 +261,17 @@ def test_no_cache_folder_always_builds(tmp_path: Path) -> None:
     assert build.calls == 2
 
 
-def test_default_folder_env_var_then_xdg_then_home(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_default_folder_env_var_then_xdg_then_home(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
     home = Path.home()
     assert default_cache_dir({CACHE_ENV: "/srv/c"}) == Path("/srv/c/lemsets")
     assert default_cache_dir({"XDG_CACHE_HOME": "/x"}) == Path("/x/smartloc/lemsets")
     relative = {"XDG_CACHE_HOME": "rel"}  # not absolute: ignored, as the XDG spec asks
     assert default_cache_dir(relative) == home / ".cache" / "smartloc" / "lemsets"
     assert default_cache_dir({}) == home / ".cache" / "smartloc" / "lemsets"
-    monkeypatch.setenv(CACHE_ENV, "/tmp/session-cache")
-    assert default_cache_dir() == Path("/tmp/session-cache/lemsets")
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path / "session-cache"))
+    assert default_cache_dir() == tmp_path / "session-cache" / "lemsets"
 
 
 def test_the_session_cache_is_a_temporary_folder(tmp_path_factory: pytest.TempPathFactory) -> None:
