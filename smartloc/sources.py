@@ -281,18 +281,25 @@ _SCAN_KEYS = frozenset({"ranges", "angle_min", "angle_increment", "max_range", "
 _SONAR_KEYS = frozenset({"time", "odometry", "ranges", "max_range", "mounts"})
 
 
-def _sonar_from(value: Any, key: str) -> SonarReading:
-    if not isinstance(value, dict):
-        raise _FrameFormatError(key, f"expected a sonar reading object, got {value!r}")
-    unknown = set(value) - _SONAR_KEYS
+def _check_keys(
+    value: dict[str, Any], key: str, allowed: frozenset[str], required: tuple[str, ...]
+) -> None:
+    """Refuse an object of a frame with unknown keys or without a required one."""
+    unknown = set(value) - allowed
     if unknown:
         raise _FrameFormatError(
             f"{key}.{sorted(unknown)[0]}",
-            f"unknown key(s) {sorted(unknown)}; allowed: {sorted(_SONAR_KEYS)}",
+            f"unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}",
         )
-    for name in ("time", "ranges", "max_range", "mounts"):
+    for name in required:
         if name not in value:
             raise _FrameFormatError(f"{key}.{name}", f"missing required key {name!r}")
+
+
+def _sonar_from(value: Any, key: str) -> SonarReading:
+    if not isinstance(value, dict):
+        raise _FrameFormatError(key, f"expected a sonar reading object, got {value!r}")
+    _check_keys(value, key, _SONAR_KEYS, ("time", "ranges", "max_range", "mounts"))
     ranges = _ranges(value["ranges"], f"{key}.ranges")
     raw_mounts = value["mounts"]
     if not isinstance(raw_mounts, list) or len(raw_mounts) != len(ranges):
@@ -386,15 +393,9 @@ def frame_from_json(data: Mapping[str, Any]) -> Frame:
     if raw_scan is not None:
         if not isinstance(raw_scan, dict):
             raise _FrameFormatError("scan", "expected an object with ranges, angle_min, ...")
-        unknown = set(raw_scan) - _SCAN_KEYS
-        if unknown:
-            raise _FrameFormatError(
-                f"scan.{sorted(unknown)[0]}",
-                f"unknown key(s) {sorted(unknown)}; allowed: {sorted(_SCAN_KEYS)}",
-            )
-        for key in ("ranges", "angle_min", "angle_increment", "max_range"):
-            if key not in raw_scan:
-                raise _FrameFormatError(f"scan.{key}", f"missing required key {key!r}")
+        _check_keys(
+            raw_scan, "scan", _SCAN_KEYS, ("ranges", "angle_min", "angle_increment", "max_range")
+        )
         offset = raw_scan.get("laser_offset")
         scan = LaserScan(
             timestamp=time,

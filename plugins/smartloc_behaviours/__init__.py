@@ -180,8 +180,8 @@ class SeedBehaviour:
     def __init__(self, options: SeedOptions, context: SetupContext) -> None:
         self.options = options
         self._log = context.log
-        self._done = False
         self._warned = False
+        #: The region seeded while the action holds (``None``: not seeded yet).
         self._region_id: str | None = None
         #: ``(cycle, region id, seeded localizer names)`` of every seeding, in order.
         self.seedings: list[tuple[int, str, tuple[str, ...]]] = []
@@ -189,12 +189,12 @@ class SeedBehaviour:
     def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
         """Seed on the cycle the action appears (or the first later one with a region)."""
         if "seed" not in actions:
-            self._done = False
             self._warned = False
             self._region_id = None
             return
         _choice("seed", actions["seed"], SEED_MODES)
-        if self._done and not self.options.reseed_on_change:
+        seeded = self._region_id is not None
+        if seeded and not self.options.reseed_on_change:
             return
         if not isinstance(control, RegionControl):
             raise PluginError(
@@ -204,7 +204,7 @@ class SeedBehaviour:
         regions = control.located_regions()
         name = self.options.localizer
         region = regions.get(name) if name is not None else next(iter(regions.values()), None)
-        if self._done and (region is None or region.id == self._region_id):
+        if seeded and (region is None or region.id == self._region_id):
             return  # reseed_on_change: still the seeded region, or none located this cycle
         if region is None:
             if not self._warned:
@@ -214,11 +214,10 @@ class SeedBehaviour:
                 )
                 self._warned = True
             return
-        seeded = control.seed_in_region(region)
-        self._done = True
+        names = control.seed_in_region(region)
         self._region_id = region.id
-        self.seedings.append((control.cycle, region.id, seeded))
-        self._log.info("seed: %s seeded inside %s", ", ".join(seeded) or "nothing", region.id)
+        self.seedings.append((control.cycle, region.id, names))
+        self._log.info("seed: %s seeded inside %s", ", ".join(names) or "nothing", region.id)
 
 
 class SpeechOptions(BaseModel):

@@ -252,7 +252,8 @@ def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
     m_lem, m_glob = _median(lem), _median(glob)
     ratio = None if m_lem is None or not m_glob else round(m_lem / m_glob, 3)
     located = [p["lem"]["located_right"] for p in pairs if p["lem"]["located_right"] is not None]
-    right_from = [p["lem"]["lem_best"]["right_from"] for p in pairs if "lem_best" in p["lem"]]
+    judged = [(p, p["lem"]["lem_best"]) for p in pairs if "lem_best" in p["lem"]]
+    right_from = [best["right_from"] for _, best in judged]
     seeded = [p["lem"]["seeded_right"] for p in pairs if p["lem"]["seeded_right"] is not None]
     return {
         "seeds": len(pairs),
@@ -271,15 +272,12 @@ def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
         "seeded_right": sum(seeded),
         "wrong_absolute_lem": sum(p["lem"]["wrong_absolute"] for p in pairs),
         "wrong_absolute_global": sum(p["global"]["wrong_absolute"] for p in pairs),
-        "lem_right_at_first_step": sum(
-            bool(p["lem"]["lem_best"]["right_at_first_step"])
-            for p in pairs
-            if "lem_best" in p["lem"]
-        ),
+        "lem_right_at_first_step": sum(bool(best["right_at_first_step"]) for _, best in judged),
         "median_lem_right_from": _median([float(c) for c in right_from if c is not None]),
         "lem_right_before_global": sum(
-            c is not None and c < float(p["global"]["time_to_absolute"])
-            for p, c in zip([p for p in pairs if "lem_best" in p["lem"]], right_from, strict=True)
+            best["right_from"] is not None
+            and best["right_from"] < float(p["global"]["time_to_absolute"])
+            for p, best in judged
         ),
     }
 
