@@ -11,7 +11,10 @@ uniform position over the subdivision's bounding box. Figures: ``lem_p_best`` (`
 the best subdivision), ``lem_best`` (its index), ``lem_stable_cycles`` (updates it has stayed
 the best) and ``lem_located`` (1 when ``lem_p_best ≥ locate_threshold`` for at least
 ``stable_cycles`` updates, else 0). While located, the estimate's ``region`` is the located
-subdivision (its id and polygon), which the ``seed`` behaviour passes on to MCL.
+subdivision (its id and polygon), which the ``seed`` behaviour passes on to MCL; with
+``region: posterior`` it is a :class:`SubdivisionPosterior`: the most probable subdivision
+with, as weighted parts, the fewest most probable subdivisions holding ``posterior_mass`` of
+``P_final``, so MCL is seeded in each in proportion to its probability.
 
 ``lem_monitor`` raises ``SubdivisionLocated`` on every cycle in which a localizer reports
 ``lem_located = 1`` (a level, not an edge: the net decides what to do with it).
@@ -22,6 +25,7 @@ from __future__ import annotations
 import logging
 import math
 from collections import deque
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
@@ -58,8 +62,10 @@ __all__ = [
     "LemLocalizerOptions",
     "LemMonitor",
     "LemMonitorOptions",
+    "SubdivisionPosterior",
     "create_localizer",
     "create_monitor",
+    "posterior_parts",
     "world_lemset",
 ]
 
@@ -140,6 +146,30 @@ class LemLocalizerOptions(BaseModel):
             " times."
         ),
     )
+    first_step_s: float | None = Field(
+        None,
+        gt=0,
+        description=(
+            "With update_every_s: the first matching step this many seconds after the first"
+            " reading (an earlier first guess from a shorter accumulation); none: update_every_s"
+            " [G]."
+        ),
+    )
+    region: Literal["best", "posterior"] = Field(
+        "best",
+        description=(
+            "What a located estimate's region is: 'best', the most probable subdivision;"
+            " 'posterior', that subdivision with the fewest most probable subdivisions holding"
+            " posterior_mass of P_final as weighted parts (MCL is seeded in each in proportion"
+            " to its probability) [G]."
+        ),
+    )
+    posterior_mass: float = Field(
+        0.95,
+        gt=0,
+        le=1,
+        description="With region: posterior, the share of P_final the parts hold (fraction) [G].",
+    )
     use_orientation: bool = Field(True, description="Use p_dir in Eq. (8).")
     bayes: BayesOptions = Field(default_factory=BayesOptions)
     ring_tolerance_m: float = Field(
@@ -191,6 +221,40 @@ class LemLocalizerOptions(BaseModel):
         )
 
 
+@dataclass(frozen=True, eq=False)
+class SubdivisionPosterior(Region):
+    """A located region with LEM's posterior: the best subdivision and the weighted parts.
+
+    ``id`` and ``polygon`` are the most probable subdivision's (a consumer that does not know
+    parts seeds there); ``parts`` are the fewest most probable subdivisions holding the
+    localizer's ``posterior_mass`` of ``P_final``, most probable first, and ``part_weights``
+    their ``P_final`` (not renormalised). MCL reads them through its ``WeightedRegions``.
+    """
+
+    parts: tuple[Region, ...]
+    part_weights: FloatArray
+
+
+def posterior_parts(final: FloatArray, mass: float) -> npt.NDArray[np.int64]:
+    """Indices of the fewest most probable entries holding at least ``mass`` of ``final``.
+
+    Args:
+        final: ``(M,)`` probabilities (any non-negative weights; normalised here).
+        mass: The share to hold, in (0, 1].
+
+    Returns:
+        The indices, most probable first (ties: the lower index first); at least one.
+    """
+    p = np.asarray(final, dtype=np.float64)
+    total = float(p.sum())
+    order = np.argsort(-p, kind="stable")
+    if total <= 0 or not np.isfinite(total):
+        return order[:1].astype(np.int64)
+    held = np.cumsum(p[order]) / total
+    count = int(np.searchsorted(held, mass - 1e-12)) + 1
+    return order[: min(count, len(p))].astype(np.int64)
+
+
 class LemLocalizer:
     """Global localization over the convex subdivisions of a LEM set."""
 
@@ -213,6 +277,7 @@ class LemLocalizer:
         self._best = -1
         self._stable = 0
         self._last_step: float | None = None
+        self._stepped = False  # a matching step has run (the first one waits first_step_s)
         lo = np.array([p.min(axis=0) for p in lemset.polygons])
         hi = np.array([p.max(axis=0) for p in lemset.polygons])
         self._var_xy = (hi - lo) ** 2 / 12.0
@@ -303,8 +368,9 @@ class LemLocalizer:
             self._last_step = self._readings[0][0]
             if self.options.update_every_s > 0:
                 return
-        elif self._time - self._last_step < self.options.update_every_s - 1e-9:
+        elif self._time - self._last_step < self._interval() - 1e-9:
             return
+        self._stepped = True
         self._last_step = self._time
         pts = np.vstack([p for _t, p, _r in self._readings])
         ranges = np.concatenate([r for _t, _p, r in self._readings])
@@ -329,6 +395,28 @@ class LemLocalizer:
         self._stable = self._stable + 1 if best == self._best else 1
         self._best = best
 
+    def _interval(self) -> float:
+        """Seconds from the last step (or the first reading) to the next matching step."""
+        first = self.options.first_step_s
+        if not self._stepped and first is not None and self.options.update_every_s > 0:
+            return first
+        return self.options.update_every_s
+
+    def _region(self, j: int) -> Region:
+        """The located region: subdivision ``j``, with the posterior's parts when asked."""
+        ids, polygons = self.lemset.ids, self.lemset.polygons
+        if self.options.region == "best":
+            return Region(ids[j], polygons[j])
+        picked = posterior_parts(self.final, self.options.posterior_mass)
+        if picked[0] != j:  # j is the best already; keep it first either way
+            picked = np.concatenate([[j], picked[picked != j]])
+        return SubdivisionPosterior(
+            ids[j],
+            polygons[j],
+            parts=tuple(Region(ids[i], polygons[i]) for i in picked),
+            part_weights=np.asarray(self.final[picked], dtype=np.float64),
+        )
+
     def estimate(self) -> Estimate:
         """The most probable subdivision's centroid, with the distribution's figures."""
         j = self._best if self._best >= 0 else int(np.argmax(self.final))
@@ -349,7 +437,7 @@ class LemLocalizer:
                 "lem_stable_cycles": float(self._stable),
                 "lem_located": 1.0 if located else 0.0,
             },
-            region=Region(self.lemset.ids[j], self.lemset.polygons[j]) if located else None,
+            region=self._region(j) if located else None,
         )
 
     def subdivision(self) -> str:

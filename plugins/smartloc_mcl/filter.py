@@ -36,7 +36,7 @@ from smartloc_hough_gate.hough import HoughOptions, detect_lines
 from smartloc_mcl.kernels import endpoint_log_table, endpoint_log_weights, risf_kernel
 from smartloc_mcl.motion import sample_odometry_motion
 from smartloc_mcl.options import MclOptions
-from smartloc_mcl.region import uniform_in_polygon
+from smartloc_mcl.region import RegionParts, region_parts, uniform_in_parts
 from smartloc_mcl.resample import (
     effective_sample_size,
     kld_sample_count,
@@ -102,6 +102,11 @@ class MonteCarloLocalizer:
                 "plugin 'mcl': injection_candidates > 1 scores the candidates on the likelihood "
                 "field; set sensor_model: likelihood_field or injection_candidates: 1"
             )
+        if options.seed_candidates > 1 and options.sensor_model != "likelihood_field":
+            raise PluginError(
+                "plugin 'mcl': seed_candidates > 1 scores the candidates on the likelihood "
+                "field; set sensor_model: likelihood_field or seed_candidates: 1"
+            )
         self._last_scan: tuple[FloatArray, FloatArray, FloatArray] | None = None
         self._augmented = options.alpha_slow > 0 and options.alpha_fast > 0
         self._w_started = False
@@ -119,8 +124,9 @@ class MonteCarloLocalizer:
         # ``samples: global`` request (the start marking is "not yet localized" before any scan
         # was judged); from its first update on, every request is followed.
         self._hold_global = options.initial_pose is not None
-        # The seeded region (polygon) global-mode injection favours, see seed_in_region.
-        self._region: FloatArray | None = None
+        # The seeded region (its weighted polygons) global-mode injection favours, see
+        # seed_in_region.
+        self._region: RegionParts | None = None
         if options.initial_pose is not None:
             self.mode: SampleMode = "tracking"
             self.particles = self._around(
@@ -178,7 +184,7 @@ class MonteCarloLocalizer:
         inside = round(share * n)
         parts = [self.uniform_samples(n - inside)] if inside < n else []
         if inside:
-            parts.append(uniform_in_polygon(self._region, inside, self.rng, self.grid))
+            parts.append(uniform_in_parts(self._region, inside, self.rng, self.grid))
         return np.vstack(parts)
 
     def _around(self, pose: FloatArray, std: FloatArray, n: int) -> FloatArray:
@@ -541,8 +547,31 @@ class MonteCarloLocalizer:
         )
         self.weights = np.full(len(self.particles), 1.0 / len(self.particles))
 
+    def _seeded_samples(self, parts: RegionParts, n: int) -> FloatArray:
+        """``n`` samples of a seeding: uniform in the parts, or the best-fitting candidates.
+
+        With ``seed_candidates`` k > 1 (likelihood field, after a scan), ``k n`` candidates
+        are drawn uniformly in the parts, scored against the latest scan (tempered as in
+        global mode) and ``n`` of them drawn by low-variance resampling in proportion to
+        that score: sensor resetting (Lenser & Veloso 2000) with the region as its proposal.
+        """
+        k = self.options.seed_candidates
+        if k == 1 or self._last_scan is None or self._log_table is None:
+            return uniform_in_parts(parts, n, self.rng, self.grid)
+        candidates = uniform_in_parts(parts, k * n, self.rng, self.grid)
+        z, angles, offset = self._last_scan
+        tempering = self.options.seeded_tempering or self.options.global_tempering
+        log_w = tempering * self._field_log_weights(compose(candidates, offset), z, angles)
+        w = np.exp(log_w - log_w.max())
+        picked = low_variance_resample(w / w.sum(), n, self.rng)
+        return np.asarray(candidates[picked], dtype=np.float64)
+
     def seed_in_region(self, region: Region) -> int:
         """Restart the belief uniformly inside ``region`` (free cells), uniform heading.
+
+        A region with weighted parts (:class:`~smartloc_mcl.region.WeightedRegions`, e.g.
+        LEM's posterior over several subdivisions) shares the samples among its parts in
+        proportion to their weights, uniform inside each; injection then draws the same way.
 
         The sample count is that of the current regime (``global_samples`` or
         ``tracking_samples``); the regime itself is kept, and so is a start at a known pose
@@ -551,12 +580,14 @@ class MonteCarloLocalizer:
         global-mode injection until the filter next switches to tracking. With
         ``seed_keep`` > 0 that share of the samples is drawn from the belief before the
         seeding (by weight), so a belief that was converging on its own competes with the
-        region instead of being replaced by it.
+        region instead of being replaced by it. With ``seed_candidates`` > 1 the seeded
+        samples are the best-fitting of more candidates (:meth:`_seeded_samples`).
         """
         o = self.options
         n = o.global_samples if self.mode == "global" else o.tracking_samples
         keep = round(o.seed_keep * n)
-        fresh = uniform_in_polygon(region.polygon, n - keep, self.rng, self.grid)
+        parts = region_parts(region)
+        fresh = self._seeded_samples(parts, n - keep)
         if keep:
             particles, w = self._belief()
             kept = particles[low_variance_resample(w, keep, self.rng)]
@@ -564,7 +595,7 @@ class MonteCarloLocalizer:
         self.particles = fresh
         self.weights = np.full(n, 1.0 / n)
         if o.seeded_injection_share > 0.0:
-            self._region = np.asarray(region.polygon, dtype=np.float64)
+            self._region = parts
         self._posterior = None
         self._refined = None
         self._hold_global = False

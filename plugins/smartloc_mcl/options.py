@@ -107,6 +107,16 @@ class MclOptions(BaseModel):
         "own competes with a wrongly located region instead of being replaced; 0 = all "
         "samples inside the region [G].",
     )
+    seed_candidates: int = Field(
+        1,
+        ge=1,
+        le=100,
+        description="Likelihood field: at a region seeding, uniform candidates drawn inside "
+        "the region per seeded sample; the seeded ones are drawn among them in proportion to "
+        "their score against the latest scan (tempered by seeded_tempering, else "
+        "global_tempering), sensor resetting with the region as the proposal; 1 = uniform "
+        "inside the region [G].",
+    )
     seeded_tempering: float | None = Field(
         None,
         gt=0,

@@ -4,20 +4,35 @@ Rejection sampling over the polygon's bounding box: a candidate is kept when it 
 the polygon and, when the region holds free map cells, on a free cell (samples in walls carry
 no information). Candidates are drawn in vectorised batches from the given generator, so a
 seed replays exactly.
+
+A region may also come as weighted parts (:class:`WeightedRegions`: a global localizer's
+posterior over several subdivisions, the ``lem`` localizer's ``region: posterior``); then
+:func:`uniform_in_parts` shares the samples among the parts in proportion to their weights
+(a multinomial draw) and places each part's share uniformly inside it - the global
+localizer's posterior as MCL's proposal, as in Mixture-MCL (Thrun et al. 2001) and
+sensor-resetting localization (Lenser & Veloso 2000).
 """
 
 from __future__ import annotations
 
 import math
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 
 from smartloc.errors import PluginError
+from smartloc.hookspecs import Region
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.sim.geometry import point_in_polygon
 
-__all__ = ["uniform_in_polygon"]
+__all__ = [
+    "RegionParts",
+    "WeightedRegions",
+    "region_parts",
+    "uniform_in_parts",
+    "uniform_in_polygon",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -86,3 +101,81 @@ def uniform_in_polygon(
         )
     theta = rng.uniform(-math.pi, math.pi, n)
     return np.column_stack([xy, theta])
+
+
+@runtime_checkable
+class WeightedRegions(Protocol):
+    """A region given as weighted parts: a posterior over several map regions.
+
+    The region's own ``id`` and ``polygon`` stay the most probable part (so a consumer that
+    does not know parts sees a plain region); ``parts`` are the regions and
+    ``part_weights`` their (not necessarily normalised) non-negative weights.
+    """
+
+    @property
+    def parts(self) -> tuple[Region, ...]:
+        """The regions, most probable first."""
+        ...
+
+    @property
+    def part_weights(self) -> FloatArray:
+        """``(len(parts),)`` non-negative weights, one per part."""
+        ...
+
+
+#: ``(polygons, weights)``: a seeding's parts, weights normalised to sum 1.
+RegionParts = tuple[tuple[FloatArray, ...], FloatArray]
+
+
+def region_parts(region: Region) -> RegionParts:
+    """A region's parts and normalised weights (a plain region: itself, weight 1).
+
+    Raises:
+        PluginError: The parts and weights disagree in number, or the weights are negative,
+            not finite or all zero.
+    """
+    if not isinstance(region, WeightedRegions) or not region.parts:
+        return (np.asarray(region.polygon, dtype=np.float64),), np.ones(1)
+    polygons = tuple(np.asarray(p.polygon, dtype=np.float64) for p in region.parts)
+    w = np.asarray(region.part_weights, dtype=np.float64).reshape(-1)
+    if len(w) != len(polygons):
+        raise PluginError(f"region {region.id!r}: {len(polygons)} parts but {len(w)} part weights")
+    if not np.isfinite(w).all() or (w < 0).any() or w.sum() <= 0:
+        raise PluginError(
+            f"region {region.id!r}: part weights must be finite, >= 0 and not all 0, got {w}"
+        )
+    return polygons, w / w.sum()
+
+
+def uniform_in_parts(
+    parts: RegionParts, n: int, rng: np.random.Generator, grid: OccupancyGrid | None = None
+) -> FloatArray:
+    """``(n, 3)`` poses shared among weighted polygons, uniform inside each.
+
+    Each pose's part is drawn with the parts' weights (one multinomial draw for all ``n``),
+    then every part's poses are placed by :func:`uniform_in_polygon`, parts in order.
+
+    Args:
+        parts: ``(polygons, weights)`` as :func:`region_parts` returns them.
+        n: Number of poses (>= 1).
+        rng: The generator to draw from.
+        grid: The map (free cells only, as :func:`uniform_in_polygon`).
+
+    Returns:
+        ``(n, 3)`` poses ``[x m, y m, theta rad]``.
+
+    Raises:
+        PluginError: A polygon is malformed, or ``n`` < 1.
+    """
+    polygons, weights = parts
+    if len(polygons) == 1:
+        return uniform_in_polygon(polygons[0], n, rng, grid)
+    if n < 1:
+        raise PluginError(f"region seeding needs at least one sample, got {n}")
+    counts = rng.multinomial(n, weights)
+    out = [
+        uniform_in_polygon(p, int(c), rng, grid)
+        for p, c in zip(polygons, counts, strict=True)
+        if c > 0
+    ]
+    return np.vstack(out)
