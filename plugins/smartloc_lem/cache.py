@@ -24,6 +24,11 @@ warning, rebuilt and replaced; a cache folder that cannot be written only costs 
 (warning). The folder is, in this order: an explicit one (the ``lem`` localizer's
 ``cache_dir``), ``$SMARTLOC_CACHE_DIR/lemsets``, ``$XDG_CACHE_HOME/smartloc/lemsets``,
 ``~/.cache/smartloc/lemsets``. Deleting the folder (or :func:`clear_cache`) clears it.
+
+Nothing is pruned automatically. :func:`list_cache` lists the files (read from their headers
+only), :func:`prune_cache` deletes the least recently used ones beyond a size or those unused
+for a time (a set read from the cache has its modification time set to the time of use, so
+"modified" means "last written or used"), as ``smartloc lem cache`` does from the command line.
 """
 
 from __future__ import annotations
@@ -34,10 +39,12 @@ import logging
 import os
 import re
 import tempfile
+import time
+import zipfile
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -56,13 +63,20 @@ from smartloc_lem.lemset import (
 __all__ = [
     "BUILDER_VERSION",
     "CACHE_ENV",
+    "PARTIAL_STALE_S",
+    "CacheEntry",
     "CachedLemSet",
+    "EntryStatus",
+    "PruneResult",
     "cache_path",
     "cached_lemset",
     "cached_world_lemset",
     "clear_cache",
     "default_cache_dir",
+    "default_cache_dir_origin",
     "lemset_key",
+    "list_cache",
+    "prune_cache",
     "resolve_cache_dir",
 ]
 
@@ -79,6 +93,16 @@ _LOG = logging.getLogger("smartloc.lem.cache")
 #: A cache file, or a temporary one left by a writer that was killed.
 _CACHE_FILE = re.compile(r"\.?[A-Za-z0-9_.-]+-seed\d+-[0-9a-f]{32}(\.npz|\..+\.tmp\.npz)")
 
+#: The parts of a cache file's name (a temporary one starts with ``.`` and ends ``.tmp.npz``).
+_NAME_PARTS = re.compile(
+    r"(?P<dot>\.?)(?P<slug>[A-Za-z0-9_.-]+)-seed(?P<seed>\d+)-(?P<key>[0-9a-f]{32})"
+    r"(?P<ext>\.npz|\..+\.tmp\.npz)"
+)
+
+#: Age, seconds, after which a temporary cache file is taken as left by a killed writer (a
+#: writer renames its file into place within seconds: office_floor's 15 MB in 0.6 s).
+PARTIAL_STALE_S = 3600.0
+
 
 @dataclass(frozen=True, eq=False)
 class CachedLemSet:
@@ -94,6 +118,22 @@ class CachedLemSet:
     lemset: LemSet
     path: Path | None
     loaded: bool
+
+
+def default_cache_dir_origin(environ: Mapping[str, str] | None = None) -> str:
+    """Which rule of :func:`default_cache_dir` chose the folder.
+
+    Args:
+        environ: The environment to read (default: ``os.environ``).
+
+    Returns:
+        ``"$SMARTLOC_CACHE_DIR"``, ``"$XDG_CACHE_HOME"`` or ``"~/.cache"``.
+    """
+    env = os.environ if environ is None else environ
+    if env.get(CACHE_ENV, ""):
+        return f"${CACHE_ENV}"
+    xdg = env.get("XDG_CACHE_HOME", "")
+    return "$XDG_CACHE_HOME" if xdg and Path(xdg).is_absolute() else "~/.cache"
 
 
 def default_cache_dir(environ: Mapping[str, str] | None = None) -> Path:
@@ -233,6 +273,7 @@ def _load(path: Path, geometry: MapGeometry, options: LemOptions) -> LemSet | No
     else:
         ids = tuple(str(cid) for cid, _ in geometry.cells)
         if lemset.name == geometry.name and lemset.options == options and lemset.ids == ids:
+            _mark_used(path)
             return lemset
         reason = "its header does not match the key (world name, options or subdivisions)"
     _LOG.warning("LEM set cache file %s is unusable (%s); rebuilding it", path, reason)
@@ -341,3 +382,203 @@ def clear_cache(cache_dir: Path) -> int:
             file.unlink(missing_ok=True)
             removed += 1
     return removed
+
+
+def _mark_used(path: Path) -> None:
+    """Set a cache file's modification time to now, so pruning keeps recently used sets."""
+    try:
+        os.utime(path)
+    except OSError:  # a read-only cache folder: the set is still used, only not marked
+        _LOG.debug("could not mark %s as used", path)
+
+
+EntryStatus = Literal["ok", "partial", "unreadable", "other-format"]
+
+
+@dataclass(frozen=True)
+class CacheEntry:
+    """One file of the LEM set cache, as :func:`list_cache` finds it.
+
+    Attributes:
+        path: The file.
+        world: The world name in the set's header (the file name's world part when the
+            header cannot be read).
+        seed: The build seed, from the file name.
+        key: The 32 hex digits of the cache key in the file name.
+        size_bytes: The file's size, bytes.
+        modified: When it was last written or read from the cache (POSIX time, seconds).
+        subdivisions: The number of subdivisions in its header; ``None`` when not read.
+        status: ``"ok"`` (a LEM set of the current file format), ``"partial"`` (a temporary
+            file: a build being written, or left by a killed writer), ``"unreadable"`` (a
+            damaged file; it is rebuilt when next used) or ``"other-format"`` (written by a
+            smartloc with another LEM set file format; this version never reads it).
+    """
+
+    path: Path
+    world: str
+    seed: int
+    key: str
+    size_bytes: int
+    modified: float
+    subdivisions: int | None
+    status: EntryStatus
+
+
+def _read_header(path: Path) -> tuple[str | None, int | None, EntryStatus]:
+    """The world name, subdivision count and status of a cache file, from its header only."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        return None, None, "unreadable"
+    if not isinstance(meta, dict) or meta.get("format") != "smartloc-lemset":
+        return None, None, "unreadable"
+    name = meta.get("name")
+    ids = meta.get("ids")
+    world = name if isinstance(name, str) else None
+    count = len(ids) if isinstance(ids, list) else None
+    return world, count, "ok" if meta.get("version") == FORMAT_VERSION else "other-format"
+
+
+def list_cache(cache_dir: Path) -> tuple[CacheEntry, ...]:
+    """The LEM set cache's files in ``cache_dir``, most recently used first.
+
+    Only files named as :func:`cache_path` (or its temporary files) names them are listed;
+    other files in the folder are not the cache's. Each set's header is read (not its
+    arrays), so listing is fast whatever the sets' sizes.
+
+    Args:
+        cache_dir: The cache folder; a missing one is an empty cache.
+
+    Returns:
+        The entries, newest modification time first (ties by file name).
+    """
+    if not cache_dir.is_dir():
+        return ()
+    entries = []
+    for file in cache_dir.iterdir():
+        match = _NAME_PARTS.fullmatch(file.name)
+        if match is None or not file.is_file():
+            continue
+        try:
+            stat = file.stat()
+        except FileNotFoundError:  # renamed or deleted by another process meanwhile
+            continue
+        partial = bool(match["dot"]) or match["ext"] != ".npz"
+        world: str | None
+        count: int | None
+        status: EntryStatus
+        if partial:
+            world, count, status = None, None, "partial"
+        else:
+            world, count, status = _read_header(file)
+        entries.append(
+            CacheEntry(
+                path=file,
+                world=world if world is not None else match["slug"],
+                seed=int(match["seed"]),
+                key=match["key"],
+                size_bytes=stat.st_size,
+                modified=stat.st_mtime,
+                subdivisions=count,
+                status=status,
+            )
+        )
+    entries.sort(key=lambda e: (-e.modified, e.path.name))
+    return tuple(entries)
+
+
+@dataclass(frozen=True)
+class PruneResult:
+    """What :func:`prune_cache` deleted and kept.
+
+    Attributes:
+        removed: The deleted entries (or those that would be, with ``dry_run``), each with
+            why: ``"older than the limit"``, ``"over the size limit"`` or ``"left by a
+            killed writer"``.
+        kept: The entries left, most recently used first.
+    """
+
+    removed: tuple[tuple[CacheEntry, str], ...]
+    kept: tuple[CacheEntry, ...]
+
+    @property
+    def freed_bytes(self) -> int:
+        """The bytes the removed files held."""
+        return sum(entry.size_bytes for entry, _ in self.removed)
+
+    @property
+    def kept_bytes(self) -> int:
+        """The bytes the kept files hold."""
+        return sum(entry.size_bytes for entry in self.kept)
+
+
+def prune_cache(
+    cache_dir: Path,
+    *,
+    max_bytes: int | None = None,
+    older_than_s: float | None = None,
+    now: float | None = None,
+    dry_run: bool = False,
+) -> PruneResult:
+    """Delete cached LEM sets unused for a time, then the least recently used beyond a size.
+
+    In this order:
+
+    1. a temporary file older than :data:`PARTIAL_STALE_S` is deleted (left by a writer that
+       was killed); younger ones are kept and do not count towards the size (a build may be
+       writing them);
+    2. with ``older_than_s``, every set last written or used longer ago than that;
+    3. with ``max_bytes``, the least recently used sets until the rest hold at most
+       ``max_bytes`` (``0`` deletes them all).
+
+    A set deleted while another process reads it stays readable to that process (POSIX), and
+    one deleted before a process looks for it is rebuilt there, so pruning is safe while
+    smartloc runs.
+
+    Args:
+        cache_dir: The cache folder.
+        max_bytes: The most the kept sets may hold, bytes; ``None``: no size limit.
+        older_than_s: Delete sets not written or used for this long, seconds; ``None``: no age
+            limit.
+        now: The current time (POSIX seconds; default: the clock).
+        dry_run: Only say what would be deleted.
+
+    Returns:
+        What was (or would be) deleted and what is kept.
+
+    Raises:
+        ValueError: A negative limit.
+    """
+    if max_bytes is not None and max_bytes < 0:
+        raise ValueError(f"max_bytes must be >= 0, got {max_bytes}")
+    if older_than_s is not None and older_than_s < 0:
+        raise ValueError(f"older_than_s must be >= 0, got {older_than_s}")
+    clock = time.time() if now is None else now
+    removed: list[tuple[CacheEntry, str]] = []
+    kept: list[CacheEntry] = []
+    for entry in list_cache(cache_dir):
+        age = clock - entry.modified
+        if entry.status == "partial":
+            if age > PARTIAL_STALE_S:
+                removed.append((entry, "left by a killed writer"))
+            else:
+                kept.append(entry)
+        elif older_than_s is not None and age > older_than_s:
+            removed.append((entry, "older than the limit"))
+        else:
+            kept.append(entry)
+    if max_bytes is not None:
+        total = sum(e.size_bytes for e in kept if e.status != "partial")
+        for entry in sorted(kept, key=lambda e: (e.modified, e.path.name)):  # oldest first
+            if total <= max_bytes:
+                break
+            if entry.status == "partial":
+                continue
+            removed.append((entry, "over the size limit"))
+            kept.remove(entry)
+            total -= entry.size_bytes
+    if not dry_run:
+        for entry, _ in removed:
+            entry.path.unlink(missing_ok=True)
+    return PruneResult(tuple(removed), tuple(kept))

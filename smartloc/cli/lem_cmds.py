@@ -11,6 +11,7 @@ from typing import Any
 import click
 
 from smartloc.cli._common import emit_json, format_option, out_console
+from smartloc.cli.lem_cache_cmd import lem_cache
 
 __all__ = ["lem"]
 
@@ -275,3 +276,6 @@ def render(lemset_path: Path, out: Path, template: str | None, overwrite: bool, 
         emit_json({"lemset": str(lemset_path), "output": str(out), "subdivisions": len(lemset)})
     else:
         out_console().print(f"wrote {out} ({lemset.name}, {len(lemset)} subdivisions)")
+
+
+lem.add_command(lem_cache)
