@@ -35,11 +35,14 @@ class NetOutcome:
         file: The net file as the user named it.
         report: The verification report, when the net could be read and checked.
         error: The input error otherwise.
+        require_properties: ``verify --require-properties``: a report without properties is
+            a failure (test case ``properties declared``, type ``NoProperties``).
     """
 
     file: str
     report: NetReport | None = None
     error: UserError | None = None
+    require_properties: bool = False
 
 
 def _clean(text: str) -> str:
@@ -110,6 +113,19 @@ def junit_xml(outcomes: Sequence[NetOutcome], *, timestamp: dt.datetime | None =
             for gname, g in report.graphs.items():
                 ET.SubElement(props, "property", name=f"{gname}.states", value=str(g.states))
                 ET.SubElement(props, "property", name=f"{gname}.edges", value=str(g.edges))
+            if not report.properties and out.require_properties:
+                counts["tests"] = counts["failures"] = 1
+                case = ET.SubElement(
+                    suite, "testcase", name="properties declared", classname=_clean(out.file)
+                )
+                case.set("time", "0")
+                fail = ET.SubElement(
+                    case,
+                    "failure",
+                    message="no properties, nothing was checked (--require-properties)",
+                    type="NoProperties",
+                )
+                fail.text = "add a `properties:` block (docs/verification.md) or give -p FORMULA"
             for result in report.properties:
                 counts["tests"] += 1
                 case = ET.SubElement(

@@ -52,12 +52,29 @@ def _status(result: PropertyResult) -> Text:
     return Text("FAILED", style="bold red")
 
 
-def _print_report(report: NetReport, show_traces: bool) -> None:
+#: Why a net without properties fails under ``--require-properties``.
+_NONE_REQUIRED = (
+    "no properties, nothing was checked, and --require-properties asks for at least one"
+    " (add a `properties:` block, see docs/verification.md, or give -p FORMULA)"
+)
+
+
+def _print_report(report: NetReport, show_traces: bool, require_properties: bool) -> None:
     console = out_console()
     sizes = ", ".join(
         f"{g.states} {_noun(k, g.states)} ({k}{'' if g.complete else ', truncated'})"
         for k, g in report.graphs.items()
     )
+    if not report.properties and require_properties:
+        console.print(
+            Text.assemble(
+                (report.file or report.net, "bold"),
+                ": ",
+                ("FAILED", "bold red"),
+                f": {_NONE_REQUIRED}",
+            )
+        )
+        return
     if not report.properties:
         console.print(
             Text.assemble(
@@ -112,9 +129,18 @@ def _error_json(file: str, exc: UserError) -> dict[str, Any]:
     return out
 
 
-def _outcome_json(outcome: NetOutcome) -> dict[str, Any]:
+def _unchecked(outcome: NetOutcome) -> bool:
+    """Whether a net was read and had no property to check."""
+    return outcome.report is not None and not outcome.report.properties
+
+
+def _outcome_json(outcome: NetOutcome, require_properties: bool) -> dict[str, Any]:
     if outcome.report is not None:
-        return outcome.report.to_dict()
+        data = outcome.report.to_dict()
+        if require_properties and _unchecked(outcome):
+            data["passed"] = False
+            data["failure"] = _NONE_REQUIRED
+        return data
     assert outcome.error is not None
     return _error_json(outcome.file, outcome.error)
 
@@ -165,6 +191,12 @@ def _outcome_json(outcome: NetOutcome) -> dict[str, Any]:
     help="Also write a JUnit XML report here (for CI).",
 )
 @click.option("--traces", is_flag=True, help="Show witnesses of passing properties too.")
+@click.option(
+    "--require-properties",
+    is_flag=True,
+    help="Fail (exit 1) for a net that declares no properties when none are given with"
+    " --property, instead of reporting that nothing was checked (for CI).",
+)
 @format_option
 def verify(
     nets: tuple[str, ...],
@@ -175,6 +207,7 @@ def verify(
     time_budget: float | None,
     junit_path: str | None,
     traces: bool,
+    require_properties: bool,
     fmt: str,
 ) -> None:
     """Check the properties declared in net files (exit 0 all as expected, 1 not, 2 bad input).
@@ -183,13 +216,14 @@ def verify(
     stable markings with event-labelled cycles; plain: the P/T reachability graph); a property
     whose verdict is not the expected one is shown with a shortest counterexample from the
     initial marking. A folder stands for the net files directly inside it (*.yaml, *.yml,
-    *.pnml, *.xml). See docs/verification.md for the formula language.
+    *.pnml, *.xml). A net without properties is reported as not checked (exit 0), or fails
+    with --require-properties. See docs/verification.md for the formula language.
 
     \b
     Examples:
       smartloc verify nets/smart_localization.yaml
       smartloc verify nets/*.yaml --junit reports/verify.xml
-      smartloc verify nets
+      smartloc verify nets --require-properties
       smartloc verify nets/smart_localization.yaml -p "AG (P12 -> P9)"
       smartloc verify net.yaml --cycle "LocSucc|NotLocSucc,Obstacles|NotObstacles" --format json
     """
@@ -226,23 +260,26 @@ def verify(
             if fmt == "text":
                 _print_error(str(path), exc)
             continue
-        outcomes.append(NetOutcome(str(path), report=report))
+        outcomes.append(NetOutcome(str(path), report=report, require_properties=require_properties))
         if fmt == "text":
-            _print_report(report, traces)
+            _print_report(report, traces, require_properties)
     if junit_path is not None:
         written = write_junit(outcomes, junit_path)
         if fmt == "text":
             err_console().print(f"JUnit report: {written}", markup=False, highlight=False)
+    missing = [o.file for o in outcomes if require_properties and _unchecked(o)]
     if fmt == "json":
         emit_json(
             {
-                "nets": [_outcome_json(o) for o in outcomes],
-                "passed": all(o.report is not None and o.report.passed for o in outcomes),
+                "nets": [_outcome_json(o, require_properties) for o in outcomes],
+                "passed": not missing
+                and all(o.report is not None and o.report.passed for o in outcomes),
+                "without_properties": [o.file for o in outcomes if _unchecked(o)],
             }
         )
     ctx = click.get_current_context()
     if any(o.error is not None for o in outcomes):
         ctx.exit(EXIT_USER_ERROR)
-    if any(o.report is not None and not o.report.passed for o in outcomes):
+    if missing or any(o.report is not None and not o.report.passed for o in outcomes):
         ctx.exit(EXIT_CHECK_FAILED)
     ctx.exit(EXIT_OK)
