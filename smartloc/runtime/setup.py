@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from smartloc.errors import PluginError
+from smartloc.errors import InputFileError, PluginError
 from smartloc.hookspecs import SetupContext
 from smartloc.registry import Registry
 from smartloc.runtime.config import LoadedConfig
@@ -89,6 +89,12 @@ def _build_source(loaded: LoadedConfig, rng: np.random.Generator, world_map: Any
         source = part.provided.spec.create(part.options, ctx)
     except PluginError:
         raise
+    except InputFileError as exc:  # a file its options name (a world, a log): keep the problems
+        raise type(exc)(
+            exc.diagnostics,
+            f"source {part.name!r} (plugin {part.provided.plugin!r}) could not be created:"
+            f" {exc.summary}",
+        ) from exc
     except Exception as exc:
         raise PluginError(
             f"source {part.name!r} (plugin {part.provided.plugin!r}) could not be created:"
