@@ -15,6 +15,7 @@ behaviour, observer and source-command failures are recorded. The run goes on.
 
 from __future__ import annotations
 
+import difflib
 import inspect
 import logging
 import math
@@ -173,6 +174,43 @@ def _checked_output(part: _Part, view: CycleView) -> MonitorOutput:
     return check_monitor_output(part.obj.evaluate(view), f"monitor {part.name}")
 
 
+def _undeclared_event_message(
+    monitor: str,
+    plugin: str,
+    event: str,
+    declared: frozenset[str],
+    net_events: frozenset[str],
+    net_name: str,
+) -> str:
+    """The warning for an event a monitor raised without declaring it in its ``MonitorSpec``.
+
+    Args:
+        monitor: The monitor's config name.
+        plugin: Its plugin.
+        event: The event it raised.
+        declared: The events its spec declares.
+        net_events: The events that label transitions of the run's net.
+        net_name: The net's name.
+
+    Returns:
+        One line: what happened, whether the net reacts to it, and the fix (with a
+        did-you-mean among the declared and the net's events).
+    """
+    listed = ", ".join(sorted(declared)) if declared else "none"
+    effect = (
+        f"it labels a transition of net {net_name}"
+        if event in net_events
+        else f"it labels no transition of net {net_name}, so it changes nothing"
+    )
+    close = difflib.get_close_matches(event, sorted(declared | net_events), n=1)
+    guess = f"did you mean {close[0]!r}? " if close and close[0] != event else ""
+    return (
+        f"monitor {monitor} (plugin {plugin}) raised event {event!r}, which its MonitorSpec"
+        f" does not declare (declared: {listed}); {effect} (hint: {guess}list every event the"
+        " monitor may raise in MonitorSpec(events=...), see docs/plugins.md; warned once)"
+    )
+
+
 def _culprit(exc: BaseException, registry: Registry, hook: str) -> str:
     """The plugin whose hook implementation raised ``exc`` (from the traceback)."""
     codes = {
@@ -254,6 +292,9 @@ class Runtime:
             self._build(p, self._context[keys[n_loc + i]], Monitor, "monitor")
             for i, p in enumerate(loaded.monitors)
         ]
+        self._declared_events = {p.name: frozenset(p.provided.spec.events) for p in loaded.monitors}
+        self._net_events = frozenset(loaded.net.events)
+        self._undeclared_warned: set[tuple[str, str]] = set()
         self.behaviours = [
             (
                 self._build(p, self._context[keys[n_loc + n_mon + i]], Behaviour, "behaviour"),
@@ -383,6 +424,20 @@ class Runtime:
             fn, kind=kind, part=part.name, plugin=part.plugin, stage=stage, faults=self._faults
         )
 
+    def _check_declared(self, part: _Part, events: tuple[str, ...]) -> None:
+        """Warn once per event a monitor raises but its spec does not declare."""
+        declared = self._declared_events.get(part.name, frozenset())
+        for event in events:
+            if event in declared or (part.name, event) in self._undeclared_warned:
+                continue
+            self._undeclared_warned.add((part.name, event))
+            _LOG.warning(
+                "%s",
+                _undeclared_event_message(
+                    part.name, part.plugin, event, declared, self._net_events, self.cnet.net.name
+                ),
+            )
+
     def marking_dict(self, marking: engine.Marking | None = None) -> dict[str, int]:
         """A marking (default: the current one) as ``{place: tokens}``, marked places only."""
         m = self.marking if marking is None else marking
@@ -489,6 +544,7 @@ class Runtime:
             if out is None:
                 monitor_failed = True
                 continue
+            self._check_declared(part, out.events)
             events.extend(out.events)
             figures = {**figures, **out.figures}
         if monitor_failed:

@@ -1,0 +1,210 @@
+# yaml-language-server: $schema=../net.schema.json
+format: 1
+name: battery_net
+description: >-
+  The shipped smart-localization net (nets/smart_localization.yaml) with one more subsystem
+  for a third-party monitor's own events (docs/plugins.md, "Your own event"): P13/P14 battery
+  ok/low, t14 takes LowBattery, t15 BatteryOk, and P14 says "Battery low.". Everything else
+  is the shipped net unchanged.
+
+places:
+  - {id: P1, label: "State: Local Success"}
+  - {id: P2, label: "State: Not Local Success", tokens: 1}
+  - {id: P3, label: "Behavior: Random Motion (Robot explores randomly.)", tokens: 1}
+  - {id: P4, label: "Behavior: Planned Motion (Robot tracks the planned path.)"}
+  - {id: P5, label: "Robot position is unknown.", tokens: 1}
+  - {id: P6, label: "Relative Localization (robot position is known from odometry.)"}
+  - {id: P7, label: "Absolute Localization (known from sensor based localization.)"}
+  - {id: P8, label: "Robot position is unknown or known from odometry."}
+  - {id: P9, label: "State: Many dynamic obstacles surround the robot. (Crowded)"}
+  - {id: P10, label: "State: ~P9 (Not crowded)", tokens: 1}
+  - {id: P11, label: "Robot says nothing. Normal localization is executed.", tokens: 1}
+  - {id: P12, label: "\"Please move back.\" Update phase is not executed."}
+  - {id: P13, label: "Battery ok.", tokens: 1}
+  - {id: P14, label: "Battery low: say so."}
+
+transitions:
+  - id: t1
+    label: "Event: LocSucc (local localization and successful match)"
+    event: LocSucc
+    in: [P2]
+    out: [P1]
+  - id: t2
+    label: "Event: NotLocSucc (~LocSucc)"
+    event: NotLocSucc
+    in: [P1]
+    out: [P2]
+  - id: t3
+    label: "Event: Obstacles (Many dynamic obstacles surround the robot.)"
+    event: Obstacles
+    in: [P10]
+    out: [P9]
+  - id: t4
+    label: "Event: NotObstacles (~Obstacles)"
+    event: NotObstacles
+    in: [P9]
+    out: [P10]
+  - id: t5
+    label: "State: Local Success and Random Motion"
+    read: [P1]
+    in: [P3]
+    out: [P4]
+  - id: t6
+    label: "State: Not Local Success and Planned Motion"
+    read: [P2]
+    in: [P4]
+    out: [P3]
+  - id: t7
+    label: "State: Robot position is unknown."
+    read: [P1]
+    in: [P5]
+    out: [P8]
+  - id: t8
+    label: "Relative Localization (robot position is known from odometry.)"
+    read: [P1]
+    in: [P6]
+    out: [P8]
+  - id: t9
+    label: "State: LocSucc and (unknown position or relative localization)"
+    read: [P1]
+    in: [P8]
+    out: [P7]
+  - id: t10
+    label: "Absolute Localization"
+    read: [P2]
+    in: [P7]
+    out: [P6]
+  - id: t11
+    label: "State: Robot says nothing. Normal Localization. Obstacles"
+    read: [P9]
+    in: [P11]
+    out: [P12]
+  - id: t12
+    label: "State: \"Please move back.\" No Update phase. NotObstacles"
+    read: [P10]
+    in: [P12]
+    out: [P11]
+  - id: t13
+    label: "Event: LocalizerFault (a localizer plugin failed; treated like NotLocSucc)"
+    event: LocalizerFault
+    in: [P1]
+    out: [P2]
+  - {id: t14, label: "Event: LowBattery (the battery monitor)", event: LowBattery, in: [P13], out: [P14]}
+  - {id: t15, label: "Event: BatteryOk", event: BatteryOk, in: [P14], out: [P13]}
+
+actions:
+  P1: {samples: tracking}
+  P2: {samples: global}
+  P3: {motion: random}
+  P4: {motion: planned}
+  P5: {pose_source: none}
+  P6: {pose_source: odometry}
+  P7: {pose_source: localizer}
+  P11: {update: normal}
+  P14: {say: "Battery low."}
+  P12: {say: "Please move back.", update: skip}
+
+# Checked by `smartloc verify nets/smart_localization.yaml` (docs/verification.md). The
+# behaviour graph's states are the stable markings; its edges are runtime cycles, one per event
+# by default. Place names stand for "marked" (P12 means P12 >= 1).
+properties:
+  - name: invariant_battery
+    formula: invariant(P13 + P14 == 1)
+    graph: plain
+    description: "P-invariant: the battery is ok or low, never both."
+  - name: low_battery_is_said
+    formula: AG (P14 -> EX[BatteryOk] P13)
+    description: From a low battery, BatteryOk brings the ok state back in one cycle.
+  - name: safe
+    formula: safe
+    graph: plain
+    description: 1-safe in every marking, vanishing ones included (one token per subsystem).
+  - name: deadlock_free
+    formula: deadlock_free
+    graph: plain
+    description: Some transition is always enabled in the plain P/T net.
+  - name: cycles_always_do_something
+    formula: deadlock_free
+    description: From every stable marking some event changes the marking.
+  - name: invariant_localization_state
+    formula: invariant(P1 + P2 == 1)
+    graph: plain
+    description: "P-invariant: localization succeeded or not, never both."
+  - name: invariant_motion
+    formula: invariant(P3 + P4 == 1)
+    graph: plain
+    description: "P-invariant: random or planned motion."
+  - name: invariant_pose_source
+    formula: invariant(P5 + P6 + P7 + P8 == 1)
+    graph: plain
+    description: "P-invariant: exactly one pose source (unknown, odometry, localizer, transient)."
+  - name: invariant_crowd
+    formula: invariant(P9 + P10 == 1)
+    graph: plain
+    description: "P-invariant: crowded or not crowded."
+  - name: invariant_speech
+    formula: invariant(P11 + P12 == 1)
+    graph: plain
+    description: "P-invariant: silent with normal update, or 'please move back' with the update skipped."
+  - name: locsucc_live
+    formula: live(t1)
+    graph: plain
+    description: Localization can always succeed again.
+  - name: scenario_start
+    formula: initial & P2 & P3 & P5 & P10 & P11
+    description: "Paper, Start: M0 is stable; the robot explores with an unknown pose."
+  - name: scenario_paper_run
+    formula: >-
+      EX[LocSucc] ((P1 & P4 & P7 & P10 & P11)
+      & EX[NotLocSucc] EX[Obstacles] ((P2 & P3 & P6 & P9 & P12)
+      & EX[NotObstacles] ((P2 & P3 & P6 & P10 & P11)
+      & EX[LocSucc] (P1 & P4 & P7 & P10 & P11))))
+    description: >-
+      The paper's run in order: LocSucc gives absolute localization with planned motion; in
+      the crowd (Fig. 9c) odometry and "please move back"; people leave (Fig. 9d) and normal
+      localization resumes; the next LocSucc is absolute again.
+  - name: scenario_crowd_reachable
+    formula: EF (P2 & P3 & P6 & P9 & P12)
+    description: The crowd marking of Fig. 9c is reachable.
+  - name: scenario_people_leave_reachable
+    formula: EF (P2 & P3 & P6 & P10 & P11)
+    description: The marking after people leave (Fig. 9d) is reachable.
+  - name: move_back_only_when_crowded
+    formula: AG (P12 -> P9)
+    description: Never "please move back" unless the robot is crowded.
+  - name: crowd_means_move_back
+    formula: AG (P9 <-> P12)
+    description: In every stable marking the robot asks people to move back exactly when crowded.
+  - name: locsucc_gives_absolute_in_one_cycle
+    formula: AG AX[LocSucc] P7
+    description: From any stable marking, a LocSucc cycle ends in absolute localization.
+  - name: notlocsucc_after_absolute_gives_odometry
+    formula: AG (P7 -> AX[NotLocSucc] P6)
+    description: A failed match after absolute localization falls back to odometry (relative).
+  - name: fault_after_absolute_gives_odometry
+    formula: AG (P7 -> AX[LocalizerFault] P6)
+    description: A failing localizer plugin is handled like a failed match.
+  - name: obstacles_stop_the_update_in_one_cycle
+    formula: AG AX[Obstacles] P12
+    description: An Obstacles cycle always ends with the update skipped and "please move back".
+  - name: people_leave_resume_update_in_one_cycle
+    formula: AG AX[NotObstacles] P11
+    description: A NotObstacles cycle always ends with normal localization.
+  - name: planned_motion_iff_localized
+    formula: AG ((P1 <-> P4) & (P1 <-> P7))
+    description: In stable markings the robot follows its path exactly when absolutely localized.
+  - name: transient_place_never_observed
+    formula: AG !P8
+    description: P8 ("unknown or odometry") is vanishing; t9 always moves its token on.
+  - name: recovery_always_possible
+    formula: AG EF (P1 & P7)
+    description: From every stable marking, absolute localization can be regained.
+  - name: known_pose_never_lost
+    formula: AG ((P6 | P7) -> AG !P5)
+    description: Once known, the pose never becomes unknown again (no P6 -> P5 transition).
+  - name: not_reversible
+    formula: reversible
+    expected: false
+    description: >-
+      Known gap of the paper's net (ALGORITHMS.md II.6 note 3): nothing returns the pose
+      source from odometry (P6) to unknown (P5), so the start marking is never seen again.
