@@ -126,7 +126,7 @@ def run(
     for f in faults[:10]:
         console.print(
             f"[red]fault[/] cycle {f['cycle']}: {f['kind']} {f['part']} (plugin {f['plugin']})"
-            f" in {f['stage']}: {f['error']}",
+            f" in {f['stage']}: {f['error']}" + (f" (at {f['where']})" if f.get("where") else ""),
             markup=True,
         )
     if len(faults) > 10:

@@ -54,6 +54,7 @@ from smartloc.runtime.faults import (
     check_estimate,
     check_monitor_output,
     guarded,
+    raised_at,
 )
 from smartloc.runtime.record import CycleRecord, RunHeader, RunWriter, file_sha256
 from smartloc.se2 import Pose2D
@@ -384,7 +385,9 @@ class Runtime:
             getattr(self.registry.pm.hook, hook)(**kwargs)
         except Exception as exc:
             plugin = _culprit(exc, self.registry, hook)
-            fault = Fault("observer", hook, plugin, hook, f"{type(exc).__name__}: {exc}")
+            fault = Fault(
+                "observer", hook, plugin, hook, f"{type(exc).__name__}: {exc}", raised_at(exc)
+            )
             self._faults.append(fault)
             _LOG.warning("%s", fault.describe())
 

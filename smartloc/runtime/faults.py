@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import math
+import traceback
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal, TypeVar
@@ -32,6 +33,7 @@ __all__ = [
     "check_figures",
     "check_monitor_output",
     "guarded",
+    "raised_at",
 ]
 
 #: The event raised when a localizer fails (the shipped net routes it to dead reckoning).
@@ -56,6 +58,8 @@ class Fault:
         plugin: The plugin that provides it (its entry-point name).
         stage: What it was doing (``predict``, ``update``, ``estimate``, ``evaluate``, ...).
         error: The reason: exception type and message, or what was malformed.
+        where: For an exception, the line that raised it (``file:line in function``, the
+            innermost frame of the traceback); empty for malformed output.
     """
 
     kind: FaultKind
@@ -63,22 +67,44 @@ class Fault:
     plugin: str
     stage: str
     error: str
+    where: str = ""
 
     def to_json(self) -> dict[str, str]:
-        """A JSON-ready mapping."""
-        return {
+        """A JSON-ready mapping (``where`` only when known)."""
+        out = {
             "kind": self.kind,
             "part": self.part,
             "plugin": self.plugin,
             "stage": self.stage,
             "error": self.error,
         }
+        if self.where:
+            out["where"] = self.where
+        return out
 
     def describe(self) -> str:
-        """``localizer mcl (plugin mcl) failed in update: ValueError: ...``."""
+        """``localizer mcl (plugin mcl) failed in update: ValueError: ... (at file:line in f)``."""
+        at = f" (at {self.where})" if self.where else ""
         return (
-            f"{self.kind} {self.part} (plugin {self.plugin}) failed in {self.stage}: {self.error}"
+            f"{self.kind} {self.part} (plugin {self.plugin}) failed in {self.stage}:"
+            f" {self.error}{at}"
         )
+
+
+def raised_at(exc: BaseException) -> str:
+    """Where an exception was raised: ``file:line in function`` of its innermost frame.
+
+    Args:
+        exc: A caught exception.
+
+    Returns:
+        The location, or ``""`` when the exception has no traceback.
+    """
+    frames = traceback.extract_tb(exc.__traceback__)
+    if not frames:
+        return ""
+    last = frames[-1]
+    return f"{last.filename}:{last.lineno} in {last.name}"
 
 
 def guarded(
@@ -106,7 +132,8 @@ def guarded(
     try:
         return call()
     except Exception as exc:  # isolation is the point: any plugin error is a fault
-        fault = Fault(kind, part, plugin, stage, f"{type(exc).__name__}: {exc}")
+        where = "" if isinstance(exc, PluginOutputError) else raised_at(exc)
+        fault = Fault(kind, part, plugin, stage, f"{type(exc).__name__}: {exc}", where)
         faults.append(fault)
         _LOG.warning("%s", fault.describe())
         return None
