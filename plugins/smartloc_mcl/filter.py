@@ -29,13 +29,14 @@ from smartloc.io.records import LaserScan
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.maps.likelihood import LikelihoodField, likelihood_field
 from smartloc.maps.raycast import RayCastOptions, make_raycaster
-from smartloc.se2 import Pose2D, compose, wrap_angle
+from smartloc.se2 import Pose2D, compose, inverse, wrap_angle
 from smartloc.similarity import ASF_FLOOR, agreement_ratio, angle_similarity
 from smartloc.sources import Frame
 from smartloc_hough_gate.hough import HoughOptions, detect_lines
 from smartloc_mcl.kernels import endpoint_log_table, endpoint_log_weights, risf_kernel
 from smartloc_mcl.motion import sample_odometry_motion
 from smartloc_mcl.options import MclOptions
+from smartloc_mcl.refine import AgreementRefiner
 from smartloc_mcl.region import RegionParts, region_parts, uniform_in_parts
 from smartloc_mcl.resample import (
     effective_sample_size,
@@ -116,6 +117,12 @@ class MonteCarloLocalizer:
         self._best_zhat: tuple[FloatArray, FloatArray, FloatArray, float] | None = None
         self._posterior: tuple[FloatArray, FloatArray] | None = None
         self._refined: FloatArray | None = None
+        # Estimate refinement by beam agreement (refine: method: agreement), see refine.py.
+        self._agreement = (
+            AgreementRefiner(grid, self.raycaster, options.refine)
+            if options.refine.enabled
+            else None
+        )
         if options.refine_steps is not None and self._log_table is None:
             self._log_table, self._log_outside = endpoint_log_table(
                 likelihood_field(grid, options.likelihood_field)
@@ -289,6 +296,8 @@ class MonteCarloLocalizer:
             if returned.any()
             else 0.0
         )
+        if self._agreement is not None and (o.refine.modes == "all" or self.mode == "tracking"):
+            self._publish_agreement_refined(scan, z, angles, max_range, offset, returned)
         # The belief after the measurement is the weighted set; resampling and injection only
         # prepare the next cycle, so the estimate and v(s) are taken before them.
         # Without injection (tracking, no augmented MCL) the resampled set describes the same
@@ -361,6 +370,47 @@ class MonteCarloLocalizer:
                 best = candidates[k]
         best[2] = float(wrap_angle(best[2]))
         return best
+
+    def _publish_agreement_refined(
+        self,
+        scan: LaserScan,
+        z: FloatArray,
+        angles: FloatArray,
+        max_range: float,
+        offset: FloatArray,
+        returned: npt.NDArray[np.bool_],
+    ) -> None:
+        """Publish the estimate moved to the nearby pose where most beams agree (refine.py).
+
+        ``reliability_published`` is the reliability at the published (refined) pose;
+        ``reliability`` stays the filter's, at the estimate before this refinement, unless
+        ``refine.reliability_at`` is ``published``: a refined wrong fix on a look-alike place
+        agrees about as well as a right one, so the monitors judge the belief itself [G].
+        With ``refine.shift_samples`` the samples follow by the same rigid correction.
+        """
+        assert self._agreement is not None
+        o = self.options
+        pose = self._estimate_pose()
+        result = self._agreement.refine(
+            pose, scan.ranges, scan.angles, offset, max_range, o.reliability_tolerance
+        )
+        zh = self.raycaster.ranges(compose(result.pose, offset)[None, :], angles, max_range)[0]
+        zh = np.asarray(zh, dtype=np.float64)
+        published = (
+            agreement_ratio(z[returned], zh[returned], max_range, o.reliability_tolerance)
+            if returned.any()
+            else 0.0
+        )
+        self._figures["reliability_published"] = published
+        self._figures["refine_shift_m"] = float(np.hypot(*(result.pose[:2] - pose[:2])))
+        if o.refine.reliability_at == "published":
+            self._figures["reliability"] = published
+            self._best_zhat = (z, angles, zh, max_range)
+        if o.refine.shift_samples:
+            correction = compose(result.pose, inverse(pose))
+            self.particles = compose(correction, self.particles)
+            self.particles[:, 2] = wrap_angle(self.particles[:, 2])
+        self._refined = result.pose
 
     def _field_log_weights(
         self, laser_poses: FloatArray, z: FloatArray, angles: FloatArray

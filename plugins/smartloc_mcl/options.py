@@ -11,8 +11,9 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from smartloc.maps.likelihood import LikelihoodFieldOptions
+from smartloc_mcl.refine import RefineOptions
 
-__all__ = ["KldOptions", "MclOptions", "MotionNoise", "RisfOptions"]
+__all__ = ["KldOptions", "MclOptions", "MotionNoise", "RefineOptions", "RisfOptions"]
 
 
 class MotionNoise(BaseModel):
@@ -213,6 +214,12 @@ class MclOptions(BaseModel):
         (0.005, 0.1), description="Refinement stops below these steps [metres, degrees] [G]."
     )
     refine_iterations: int = Field(30, ge=1, description="Most refinement rounds [G].")
+    refine: RefineOptions = Field(
+        default_factory=RefineOptions,
+        description="Estimate refinement by beam agreement, after refine_steps: the published "
+        "pose moved to the nearby pose where most beams agree within reliability_tolerance "
+        "(method: agreement); off by default [G].",
+    )
     reliability_tolerance: float = Field(
         0.10, gt=0, description="A beam agrees when |z - ẑ| < tolerance x ẑ (fraction) [S]."
     )

@@ -351,6 +351,13 @@ def registered_reference(
     return fit.to_dict()
 
 
+def _published_reliability(figures: Mapping[str, Any]) -> float:
+    """The reliability at the published pose: after an agreement refinement, its own figure."""
+    if "reliability_published" in figures:
+        return float(figures["reliability_published"])
+    return float(figures.get("reliability", 0.0))
+
+
 def later_scan_figures(
     cycles: Sequence[Mapping[str, Any]], converged_after: int | None, grid: OccupancyGrid
 ) -> dict[str, Any]:
@@ -368,7 +375,8 @@ def later_scan_figures(
         occupied or unknown cell) by source, ``localizer`` and ``odometry``.
     """
     later = [] if converged_after is None else list(cycles[converged_after - 1 :])
-    rel = np.array([float(c["figures"].get("reliability", 0.0)) for c in later])
+    rel = np.array([_published_reliability(c["figures"]) for c in later])
+    own = np.array([float(c["figures"].get("reliability", 0.0)) for c in later])
     off_free = {"localizer": 0, "odometry": 0}
     for c in later:
         if c["pose"] is None or c["pose_source"] not in off_free:
@@ -381,6 +389,7 @@ def later_scan_figures(
         "later_scans": len(later),
         "reliability_at_least_80_share": float(np.mean(rel >= 0.8)) if rel.size else None,
         "reliability_median": float(np.median(rel)) if rel.size else None,
+        "filter_reliability_at_least_80_share": float(np.mean(own >= 0.8)) if own.size else None,
         "absolute_poses_outside_free_space": off_free["localizer"],
         "odometry_poses_outside_free_space": off_free["odometry"],
     }
