@@ -58,6 +58,20 @@ def _parse_count(raw: str) -> int | str:
     return f"is not a whole number: {text!r}"
 
 
+def _example(value_node: XmlNode, label: XmlNode, n: int) -> str:
+    """A correct value in the file's own spelling.
+
+    ``<value>1</value>`` where the label holds ``<value>``, ``<value>Default,1</value>`` where
+    it writes PIPE token classes, else the standard ``<text>1</text>``.
+    """
+    if value_node is label:
+        return f"<text>{n}</text>"
+    if value_node.tag == "value" and "," in value_node.text:
+        token = value_node.text.split(",", 1)[0].strip() or "Default"
+        return f"<value>{token},{n}</value>"
+    return f"<{value_node.tag}>{n}</{value_node.tag}>"
+
+
 def read_count(
     owner: XmlNode,
     tag: str,
@@ -116,7 +130,8 @@ def read_count(
             line=value_node.line,
             column=value_node.column,
             element=element_id,
-            hint=f"write a whole number of at least {minimum}, e.g. <text>{max(minimum, 1)}</text>",
+            hint=f"write a whole number of at least {minimum}, e.g. "
+            + _example(value_node, label, max(minimum, 1)),
         )
     if parsed < minimum:
         return Diagnostic(
