@@ -10,7 +10,7 @@ import click
 import numpy as np
 
 from smartloc.cli._common import emit_json, err_console, format_option, out_console
-from smartloc.errors import OutputFileError
+from smartloc.errors import OutputFileError, UserError
 
 __all__ = ["build"]
 
@@ -79,7 +79,17 @@ def _line_detectors() -> tuple[Any, Any]:
     help="Cell size, metres.",
 )
 @click.option(
-    "--max-scans", type=click.IntRange(min=1), default=None, help="Use only the first K scans."
+    "--start-scan",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Skip the first N scans (map a later part of the log).",
+)
+@click.option(
+    "--max-scans",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Use at most K scans (from --start-scan on).",
 )
 @click.option(
     "--out",
@@ -99,6 +109,7 @@ def build(
     poses_file: Path | None,
     features: bool,
     resolution: float,
+    start_scan: int,
     max_scans: int | None,
     out_dir: Path,
     force: bool,
@@ -116,6 +127,8 @@ def build(
       smartloc map build ../shared/data/laser/intel-910-raw.clf.gz --out runs/intel-map
       smartloc map build ../shared/data/laser/intel-910-raw.clf.gz \\
           --poses ../shared/data/laser/intel-910-gmapping.tum.gz --out runs/intel-gmapping
+      smartloc map build ../shared/data/laser/cmu-wean/robotdata1.log.gz \\
+          --start-scan 225 --out runs/wean-later
     """
     from rich.progress import Progress
 
@@ -134,8 +147,14 @@ def build(
             f"{out_dir} already holds {', '.join(existing)}; pass --force to overwrite"
         )
     log = read_log(log_file)  # before the folder is made: a bad log leaves nothing behind
+    if start_scan >= len(log.scans):
+        raise UserError(
+            f"{log_file}: --start-scan {start_scan} skips every scan (the log has "
+            f"{len(log.scans)}); give a smaller --start-scan"
+        )
     out_dir.mkdir(parents=True, exist_ok=True)
-    scans = log.scans[:max_scans] if max_scans else log.scans
+    end = None if max_scans is None else start_scan + max_scans
+    scans = log.scans[start_scan:end]
     if poses_file is not None:
         scans = _at_known_poses(scans, poses_file)
     options = MapBuilderOptions(
@@ -163,6 +182,7 @@ def build(
     summary = {
         "log": str(log_file),
         "out": str(out_dir),
+        "start_scan": start_scan,
         **builder.summary(),
         **_grid_info(grid),
         "log_issues": log.issues.to_dict(),
