@@ -9,6 +9,9 @@ laser):
 - **laser_only** — the same with the sonar ring switched off.
 - **raycast** — the laser ray casting alone (181 beams against walls, arcs, obstacles and the
   people), scans per second.
+- **sonar_ring** — one reading of the 16-sonar ring (5 rays a cone), microseconds, for the
+  default even ring at the robot's centre and for a Pioneer 3-DX's ring (each sonar at its own
+  mounting point, cast in one call for all mounts).
 
 Single thread (the numba kernels are not parallel). Results are measured on whatever load the
 machine has; the envelope records the load average.
@@ -29,6 +32,15 @@ __all__ = ["BAR_SCANS_PER_S", "command", "run_sim_bench"]
 
 #: The issue's bar: laser scans (181 beams) per second with 20 people.
 BAR_SCANS_PER_S = 200.0
+
+#: A Pioneer 3-DX's sonar ring (ARIA's ``p3dx`` mounts: x, y in mm, heading in degrees), as
+#: docs/simulator.md lists it: 16 sonars at 16 different mounting points.
+PIONEER_P3DX_MM_DEG = (
+    (69, 136, 90), (114, 119, 50), (148, 78, 30), (166, 27, 10),
+    (166, -27, -10), (148, -78, -30), (114, -119, -50), (69, -136, -90),
+    (-157, -136, -90), (-203, -119, -130), (-237, -78, -150), (-255, -27, -170),
+    (-255, 27, 170), (-237, 78, 150), (-203, 119, 130), (-157, 136, 90),
+)  # fmt: skip
 
 
 def _scans_per_second(sim: Any, scans: int) -> dict[str, float]:
@@ -60,7 +72,13 @@ def run_sim_bench(world_name: str, people: int, scans: int, seed: int) -> dict[s
     Returns:
         The JSON-ready result (``results.bar`` says whether the bar holds).
     """
-    from smartloc.sim.sensors import SonarOptions, laser_angles, simulate_laser
+    from smartloc.sim.sensors import (
+        SonarMount,
+        SonarOptions,
+        laser_angles,
+        simulate_laser,
+        simulate_sonar,
+    )
     from smartloc.sim.simulator import SimOptions, Simulator
     from smartloc.sim.world import load_world
 
@@ -88,6 +106,25 @@ def run_sim_bench(world_name: str, people: int, scans: int, seed: int) -> dict[s
         "median_us_per_scan": cast.to_dict()["median_us"],
         "scans_per_s": round(1e6 / cast.median_us, 1),
     }
+    pioneer = SonarOptions(
+        mounts=tuple(
+            SonarMount(x_m=x / 1000, y_m=y / 1000, theta_deg=d) for x, y, d in PIONEER_P3DX_MM_DEG
+        )
+    )
+    sonar_ring: dict[str, Any] = {}
+    for ring, sonar in (("even", SonarOptions()), ("pioneer", pioneer)):
+        mounts = sonar.mount_poses()
+
+        def reading(sonar: SonarOptions = sonar, mounts: Any = mounts) -> object:
+            return simulate_sonar(sonar, pose, world.shapes, discs, rng, mounts)
+
+        timed = measure(reading, repeat=7, number=max(1, scans // 7))
+        sonar_ring[ring] = {
+            "sonars": int(mounts.shape[0]),
+            "mount_points": int(np.unique(mounts[:, :2], axis=0).shape[0]),
+            "rays": int(mounts.shape[0] * sonar.rays_per_cone),
+            "median_us_per_reading": timed.to_dict()["median_us"],
+        }
     measured = r_full["scans_per_s"]
     results = {
         "world": world.name,
@@ -103,6 +140,7 @@ def run_sim_bench(world_name: str, people: int, scans: int, seed: int) -> dict[s
         "full": r_full,
         "laser_only": r_laser,
         "raycast": raycast,
+        "sonar_ring": sonar_ring,
         "bar": {"measured": measured, "bar": BAR_SCANS_PER_S, "ok": measured >= BAR_SCANS_PER_S},
     }
     return result_envelope(
@@ -145,7 +183,9 @@ def command(
             f"{r['world']}, {r['people']} people, {r['beams']} beams: full simulator "
             f"{r['full']['scans_per_s']:.0f} scans/s ({r['full']['frames_per_s']:.0f} frames/s), "
             f"laser only {r['laser_only']['scans_per_s']:.0f} scans/s, ray casting alone "
-            f"{r['raycast']['scans_per_s']:.0f} scans/s"
+            f"{r['raycast']['scans_per_s']:.0f} scans/s; one sonar ring reading "
+            f"{r['sonar_ring']['even']['median_us_per_reading']:.0f} µs (even ring), "
+            f"{r['sonar_ring']['pioneer']['median_us_per_reading']:.0f} µs (Pioneer ring)"
         )
         bar = r["bar"]
         mark = "[green]ok[/]" if bar["ok"] else "[red]FAIL[/]"

@@ -5,9 +5,11 @@ A world's static geometry is held in :class:`Shapes`: line segments ``(S, 4)`` a
 counter-clockwise, ``0 < sweep <= 2*pi``; an arc is a thin curved wall); solid discs ``(C, 3)``
 as ``cx, cy, r``. Moving people are extra discs passed next to the static shapes.
 
-Ray casting (:func:`cast_rays`) is a numba kernel looping over beams × shapes, exact for every
-shape kind, returning the range and the cosine of the incidence angle (for specular sonar
-misses). :func:`cast_rays_reference` is a plain numpy version used to test the kernel.
+Ray casting (:func:`cast_rays`: many beams from one point; :func:`cast_rays_from`: each ray
+from its own point, as a sonar ring's mounts) is a numba kernel looping over beams × shapes,
+exact for every shape kind, returning the range and the cosine of the incidence angle (for
+specular sonar misses). :func:`cast_rays_reference` is a plain numpy version used to test the
+kernel.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import numpy.typing as npt
 __all__ = [
     "Shapes",
     "cast_rays",
+    "cast_rays_from",
     "cast_rays_reference",
     "clearance",
     "distance_to_shapes",
@@ -278,8 +281,7 @@ def inside_polygon(x: float, y: float, polygon: FloatArray) -> bool:
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
 def _cast_kernel(
-    ox: float,
-    oy: float,
+    origins: FloatArray,
     angles: FloatArray,
     segments: FloatArray,
     arcs: FloatArray,
@@ -291,6 +293,8 @@ def _cast_kernel(
 ) -> None:  # pragma: no cover - compiled; tested through cast_rays against the reference
     n_beams = angles.shape[0]
     for b in range(n_beams):
+        ox = origins[b, 0]  # each ray from its own point
+        oy = origins[b, 1]
         dx = np.cos(angles[b])
         dy = np.sin(angles[b])
         best = max_range
@@ -360,6 +364,12 @@ def _cast_kernel(
         out_cos[b] = best_cos
 
 
+def _extra(extra_discs: npt.ArrayLike | None) -> FloatArray:
+    if extra_discs is None:
+        return np.zeros((0, 3))
+    return np.ascontiguousarray(extra_discs, dtype=np.float64).reshape(-1, 3)
+
+
 def cast_rays(
     origin: tuple[float, float],
     angles: npt.ArrayLike,
@@ -382,21 +392,65 @@ def cast_rays(
         (1 for a head-on hit and for no hit).
     """
     ang = np.ascontiguousarray(angles, dtype=np.float64).reshape(-1)
-    extra = (
-        np.zeros((0, 3))
-        if extra_discs is None
-        else np.ascontiguousarray(extra_discs, dtype=np.float64).reshape(-1, 3)
-    )
+    org = np.empty((ang.shape[0], 2))
+    org[:, 0] = float(origin[0])
+    org[:, 1] = float(origin[1])
     out_r = np.empty(ang.shape[0])
     out_c = np.empty(ang.shape[0])
     _cast_kernel(
-        float(origin[0]),
-        float(origin[1]),
+        org,
         ang,
         np.ascontiguousarray(shapes.segments),
         np.ascontiguousarray(shapes.arcs),
         np.ascontiguousarray(shapes.discs),
-        extra,
+        _extra(extra_discs),
+        float(max_range),
+        out_r,
+        out_c,
+    )
+    return out_r, out_c
+
+
+def cast_rays_from(
+    origins: npt.ArrayLike,
+    angles: npt.ArrayLike,
+    shapes: Shapes,
+    max_range: float,
+    extra_discs: npt.ArrayLike | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """Cast rays, each from its own point, against every shape, in one compiled call.
+
+    Ray ``b`` starts at ``origins[b]`` along ``angles[b]``; its result is bit for bit what
+    :func:`cast_rays` gives for it from that origin (both run the same compiled kernel), so a
+    sonar ring whose sonars sit at different mounting points is cast in one call instead of
+    one per mount.
+
+    Args:
+        origins: ``(B, 2)`` ``(x, y)`` of each ray's start in the world, metres.
+        angles: ``(B,)`` world-frame ray directions, radians.
+        shapes: The static geometry.
+        max_range: Rays that hit nothing closer return this range, metres.
+        extra_discs: ``(P, 3)`` moving discs (people) ``cx, cy, r``.
+
+    Returns:
+        ``(ranges, cos_incidence)``, each ``(B,)``, as :func:`cast_rays` returns them.
+
+    Raises:
+        ValueError: ``origins`` does not hold one ``(x, y)`` per angle.
+    """
+    ang = np.ascontiguousarray(angles, dtype=np.float64).reshape(-1)
+    org = np.ascontiguousarray(origins, dtype=np.float64)
+    if org.shape != (ang.shape[0], 2):
+        raise ValueError(f"origins must be ({ang.shape[0]}, 2), one per angle; got {org.shape}")
+    out_r = np.empty(ang.shape[0])
+    out_c = np.empty(ang.shape[0])
+    _cast_kernel(
+        org,
+        ang,
+        np.ascontiguousarray(shapes.segments),
+        np.ascontiguousarray(shapes.arcs),
+        np.ascontiguousarray(shapes.discs),
+        _extra(extra_discs),
         float(max_range),
         out_r,
         out_c,

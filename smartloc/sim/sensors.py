@@ -30,7 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 
 from smartloc.io.records import even_sonar_ring
 from smartloc.se2 import Pose2D
-from smartloc.sim.geometry import Shapes, cast_rays
+from smartloc.sim.geometry import Shapes, cast_rays, cast_rays_from
 
 __all__ = [
     "LaserOptions",
@@ -239,14 +239,9 @@ def simulate_sonar(
         rng_true, cos_inc = cast_rays(
             (float(ox[0]), float(oy[0])), angles, shapes, options.max_range_m, people
         )
-    else:
-        rng_true = np.empty(n * k)
-        cos_inc = np.empty(n * k)
-        for i in range(n):
-            part = slice(i * k, (i + 1) * k)
-            rng_true[part], cos_inc[part] = cast_rays(
-                (float(ox[i]), float(oy[i])), angles[part], shapes, options.max_range_m, people
-            )
+    else:  # each sonar's k rays from its own mounting point, all in one call
+        origins = np.repeat(np.column_stack([ox, oy]), k, axis=0)
+        rng_true, cos_inc = cast_rays_from(origins, angles, shapes, options.max_range_m, people)
     specular = cos_inc < math.cos(math.radians(options.specular_deg))
     usable = np.where(specular | (rng_true >= options.max_range_m), np.inf, rng_true)
     nearest = usable.reshape(n, k).min(axis=1)
