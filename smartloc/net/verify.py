@@ -95,12 +95,15 @@ class TraceStep:
         marking: The marking after the step (marked places only); ``None`` when the step
             never ends (a livelock).
         livelock: The immediate transitions that keep firing, for a livelock step.
+        plain: A step of the plain reachability graph: one transition fired, no event (shown
+            without the ``start:`` head of a behaviour graph's start-up step).
     """
 
     events: tuple[str, ...]
     fired: tuple[str, ...]
     marking: dict[str, int] | None
     livelock: tuple[str, ...] = ()
+    plain: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready mapping."""
@@ -114,9 +117,14 @@ class TraceStep:
         return out
 
     def describe(self) -> str:
-        """One line for people: ``LocSucc: t1 t5 t7 t9 -> {P1, P4, P7, P10, P11}``."""
+        """One line for people: ``LocSucc: t1 t5 t7 t9 -> {P1, P4, P7, P10, P11}``.
+
+        A plain-graph step is the transition and the marking it gives: ``t3 -> {P2, P9}``.
+        """
         head = "+".join(self.events) if self.events else "start"
         fired = " ".join(self.fired) if self.fired else "(nothing fires)"
+        if self.plain and self.fired:
+            return f"{fired} -> {'...' if self.marking is None else _marking_text(self.marking)}"
         if self.livelock:
             return f"{head}: {fired} then forever {' -> '.join(self.livelock)} -> ... (livelock)"
         if self.marking is None:
@@ -372,11 +380,22 @@ def _trace(space: StateSpace, graph: BehaviourGraph | None, path: StatePath) -> 
             steps.append(TraceStep(events, graph.edge_fired[e], marking(s)))
         else:
             t = space.actions[int(space.edge_action[e])]
-            steps.append(TraceStep((), (t,), marking(s)))
+            steps.append(TraceStep((), (t,), marking(s), plain=True))
     return steps
 
 
-def _livelock_results(graph: BehaviourGraph, space: StateSpace) -> list[PropertyResult]:
+#: Added to a livelock's note when no transition has an event: a P/T net from another tool.
+_NO_EVENTS_NOTE = (
+    "no transition of this net has an event, so every transition is immediate and the"
+    " behaviour graph (stable markings between cycles) does not fit it; a plain P/T net (from"
+    " PIPE, the Model Checking Contest, ...) is checked on its reachability graph: --graph"
+    " plain, or `graph: plain` on the property"
+)
+
+
+def _livelock_results(
+    graph: BehaviourGraph, space: StateSpace, *, has_events: bool = True
+) -> list[PropertyResult]:
     results: list[PropertyResult] = []
     checker = Checker(space)
     for ll in graph.livelocks:
@@ -400,6 +419,7 @@ def _livelock_results(graph: BehaviourGraph, space: StateSpace) -> list[Property
                     f"the closure {where} never ends: immediate transitions"
                     f" {' -> '.join(ll.cycle)} keep firing; give one of them an event, an"
                     " inhibitor arc or a guard so the closure terminates",
+                    *(() if has_events else (_NO_EVENTS_NOTE,)),
                 ),
                 description="implicit check: every closure of immediate transitions ends",
             )
@@ -530,7 +550,7 @@ def verify_net(
             graphs["behaviour"] = GraphSummary(
                 g.n_states, g.n_edges, g.complete, time.perf_counter() - t0
             )
-            results.extend(_livelock_results(g, space))
+            results.extend(_livelock_results(g, space, has_events=bool(cnet.net.events)))
         return behaviour
 
     def plain_graph() -> tuple[StateSpace, Checker] | UserError:
@@ -616,15 +636,15 @@ def _pump_trace(
     try:
         for t in prefix:
             m = fire(cnet, m, t)
-            steps.append(TraceStep((), (t,), marking_to_dict(cnet, m)))
+            steps.append(TraceStep((), (t,), marking_to_dict(cnet, m), plain=True))
         rounds = 0
         while m[col] <= k and pump and rounds <= k + 1 and len(steps) < 1000:
             for t in pump:
                 m = fire(cnet, m, t)
-                steps.append(TraceStep((), (t,), marking_to_dict(cnet, m)))
+                steps.append(TraceStep((), (t,), marking_to_dict(cnet, m), plain=True))
             rounds += 1
     except TransitionNotEnabledError:
-        return (TraceStep((), (*prefix, *pump, *pump), None),)
+        return (TraceStep((), (*prefix, *pump, *pump), None, plain=True),)
     return tuple(steps)
 
 
