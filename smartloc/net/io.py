@@ -48,6 +48,24 @@ def load_net(path: str | Path, *, closure_checks: bool = True) -> Net:
             problem, located).
     """
     path = Path(path)
+    if path.is_dir():
+        found = [
+            p
+            for p in (*path.glob("*"), *path.glob("*/*"))
+            if p.is_file() and p.suffix.lower() in NET_SUFFIXES
+        ]
+        # .xml is also any other XML (the MCC folders' verdict files): name the others first
+        found.sort(key=lambda p: (p.suffix.lower() == ".xml", len(p.parts), p.as_posix()))
+        inside = [p.relative_to(path).as_posix() for p in found]
+        example = f" (here: {', '.join(inside[:3])}{', ...' if len(inside) > 3 else ''})"
+        raise NetFileError.single(
+            "is a folder, not a net file",
+            file=str(path),
+            hint="give one net file"
+            + (example if inside else "")
+            + "; `smartloc verify` and `smartloc net check` take a folder and read the net"
+            " files directly inside it",
+        )
     fmt = _format_of(path)
     if not path.is_file():
         raise NetFileError.single(
