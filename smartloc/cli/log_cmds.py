@@ -80,6 +80,22 @@ def _print_summary(s: dict[str, Any]) -> None:
         )
         if laser["scan_rate_hz"]:
             table.add_row("scan rate", f"{laser['scan_rate_hz']:.2f} Hz")
+        mount = laser["mounting"]
+        table.add_row(
+            "laser mounting",
+            f"x {mount['x_m']:.3f} m, y {mount['y_m']:.3f} m, {mount['theta_deg']:.1f}°"
+            f" ({mount['source']})",
+        )
+        implied = mount.get("laser_poses_imply")
+        if implied:
+            table.add_row(
+                "check the mounting",
+                f"the FLASER laser poses sit x {implied['x_m']:.3f} m, y {implied['y_m']:.3f} m,"
+                f" heading {implied['theta_deg']:.1f}° from the odometry, but the mounting"
+                " above is used (smartloc reads it from PARAM robot_frontlaser_offset: add"
+                f" `PARAM robot_frontlaser_offset {implied['x_m']:.3f}` to the log if the"
+                " laser really sits there)",
+            )
     table.add_row("duration", f"{s['duration_s']:.1f} s")
     table.add_row("odometry path", f"{s['odometry_path_length_m']:.1f} m")
     if s["truth_path_length_m"] is not None:

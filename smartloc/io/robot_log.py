@@ -108,6 +108,56 @@ def _track_length(poses: np.ndarray) -> float:
     return float(np.sum(np.hypot(np.diff(poses[:, 0]), np.diff(poses[:, 1]))))
 
 
+#: A laser pose this far (m, or degrees) from the mounting counts as a different mounting.
+_MOUNT_TOLERANCE_M = 0.01
+_MOUNT_TOLERANCE_DEG = 0.5
+
+
+def _mounting_source(log: RobotLog) -> str:
+    if log.format == "carmen":
+        for name in ("robot_frontlaser_offset", "robot_front_laser_offset"):
+            if name in log.params:
+                return f"PARAM {name}"
+        return "none given: robot centre"
+    if log.format == "cmu":
+        return "CMU Wean: 25 cm ahead"
+    return str(log.params.get("laser_offset_source", "as read"))
+
+
+def _mounting(log: RobotLog) -> dict[str, Any]:
+    """The laser mounting used and, for CARMEN, the one the FLASER laser poses imply."""
+    mount = log.scans[0].laser_offset
+    out: dict[str, Any] = {
+        "x_m": float(mount.x),
+        "y_m": float(mount.y),
+        "theta_deg": math.degrees(mount.theta),
+        "source": _mounting_source(log),
+    }
+    pairs = [
+        (s.odometry, s.laser_pose)
+        for s in log.scans
+        if s.odometry is not None and s.laser_pose is not None
+    ]
+    if log.format != "carmen" or not pairs:
+        return out
+    from smartloc.se2 import between, wrap_angle
+
+    odom = np.array([p[0] for p in pairs], dtype=np.float64)
+    lasers = np.array([p[1] for p in pairs], dtype=np.float64)
+    rel = between(odom, lasers).reshape(-1, 3)
+    implied = np.median(rel, axis=0)
+    steady = bool(np.all(np.percentile(np.abs(rel[:, :2] - implied[:2]), 90, axis=0) < 0.01))
+    shift = float(np.hypot(implied[0] - mount.x, implied[1] - mount.y))
+    turn = abs(math.degrees(float(wrap_angle(implied[2] - mount.theta))))
+    if steady and (shift > _MOUNT_TOLERANCE_M or turn > _MOUNT_TOLERANCE_DEG):
+        out["laser_poses_imply"] = {  # rounded: a median of logged poses, not exact
+            "x_m": round(float(implied[0]), 4) + 0.0,
+            "y_m": round(float(implied[1]), 4) + 0.0,
+            "theta_deg": round(math.degrees(float(implied[2])), 3) + 0.0,
+        }
+    return out
+
+
 def summarize_log(log: RobotLog) -> dict[str, Any]:
     """Summarise a log: message counts, laser geometry, duration, path length, skipped lines.
 
@@ -134,6 +184,7 @@ def summarize_log(log: RobotLog) -> dict[str, Any]:
             "max_reading_m": float(finite.max()) if finite.size else None,
             "no_return_readings": at_max,
             "scan_rate_hz": _rate([s.timestamp for s in log.scans]),
+            "mounting": _mounting(log),
         }
     odo = log.odometry_track()
     truth = np.array([t.pose for t in log.truth], dtype=np.float64).reshape(-1, 3)
