@@ -27,6 +27,7 @@ import click
 import numpy as np
 import yaml
 
+from smartloc.bench._options import seed_option
 from smartloc.bench._timing import measure, result_envelope, stats_from_samples
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.hookspecs import Estimate, LocalizerSpec, SampleMode, SetupContext, hookimpl
@@ -286,13 +287,7 @@ def run_cycle_bench(cycles: int = 2000, repeat: int = 200, seed: int = 0) -> dic
     show_default=True,
     help="Timed samples of the Hough gate on the synthetic scan.",
 )
-@click.option(
-    "--seed",
-    type=click.IntRange(min=0),
-    default=0,
-    show_default=True,
-    help="Seed of the synthetic scan noise and of the run.",
-)
+@seed_option("Seed of the synthetic scan noise and of the run.")
 @format_option
 @click.pass_context
 def command(ctx: click.Context, cycles: int, repeat: int, seed: int, fmt: str) -> None:

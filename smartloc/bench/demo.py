@@ -24,6 +24,7 @@ from typing import Any
 
 import click
 
+from smartloc.bench._options import demo_seed_options
 from smartloc.bench._timing import result_envelope
 from smartloc.cli._common import (
     EXIT_CHECK_FAILED,
@@ -157,14 +158,11 @@ def run_demo_bench(
 
 
 @click.command()
-@click.option("--seeds", type=click.IntRange(min=1), default=20, show_default=True,
-              help="How many seeds to run.")  # fmt: skip
-@click.option("--first", type=click.IntRange(min=0), default=1, show_default=True,
-              help="The first seed.")  # fmt: skip
-@click.option("--config", type=click.Path(path_type=Path, dir_okay=False),
-              help="Robot config (default: the demo's bundled one).")  # fmt: skip
-@click.option("--scenario", type=click.Path(path_type=Path, dir_okay=False),
-              help="Scenario file (default: the demo's bundled one).")  # fmt: skip
+@demo_seed_options(
+    seeds_help="How many seeds to run.",
+    config_help="Robot config (default: the demo's bundled one).",
+    scenario_help="Scenario file (default: the demo's bundled one).",
+)
 @format_option
 @click.pass_context
 def command(

@@ -22,6 +22,7 @@ from typing import Any
 import click
 import numpy as np
 
+from smartloc.bench._options import repeat_option, seed_option
 from smartloc.bench._timing import TimingStats, result_envelope, stats_from_samples
 from smartloc.cli._common import emit_json, format_option, out_console
 from smartloc.net.compiled import CompiledNet, compile_net
@@ -229,13 +230,7 @@ def run_benchmark(
 
 
 @click.command("engine")
-@click.option(
-    "--repeat",
-    type=click.IntRange(min=1),
-    default=20,
-    show_default=True,
-    help="Passes over the cycle sequence for the engine.",
-)
+@repeat_option(20, "Passes over the cycle sequence for the engine.")
 @click.option(
     "--snakes-repeat",
     type=click.IntRange(min=1),
@@ -250,7 +245,7 @@ def run_benchmark(
     show_default=True,
     help="Cycles in the event sequence.",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Event sequence seed.")
+@seed_option("Event sequence seed.")
 @format_option
 def command(repeat: int, snakes_repeat: int, cycles: int, seed: int, fmt: str) -> None:
     """Time one dispatch+closure cycle of the smart-localization net, engine vs SNAKES.

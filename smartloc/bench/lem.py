@@ -26,6 +26,7 @@ import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
 from rich.table import Table
 
+from smartloc.bench._options import seed_option
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.sim.sensors import SonarMount, SonarOptions
 
@@ -528,7 +529,7 @@ def run_lem_bench(
                    "[default: union].")  # fmt: skip
 @click.option("--icp/--no-icp", default=True, show_default=True,
               help="Run the ICP baseline in the sweep (--no-icp: LEM only, faster).")  # fmt: skip
-@click.option("--seed", type=int, default=0, show_default=True)
+@seed_option()
 @format_option
 @click.pass_context
 def command(

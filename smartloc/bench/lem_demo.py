@@ -36,6 +36,7 @@ from typing import Any
 import click
 import yaml
 
+from smartloc.bench._options import demo_seed_options
 from smartloc.bench._timing import result_envelope
 from smartloc.cli._common import (
     EXIT_CHECK_FAILED,
@@ -417,14 +418,11 @@ def _rate(demo: Any) -> float:
 
 
 @click.command()
-@click.option("--seeds", type=click.IntRange(min=1), default=20, show_default=True,
-              help="How many seeds to run (each twice: with and without LEM).")  # fmt: skip
-@click.option("--first", type=click.IntRange(min=0), default=1, show_default=True,
-              help="The first seed.")  # fmt: skip
-@click.option("--config", type=click.Path(path_type=Path, dir_okay=False),
-              help="Robot config with a LEM stage (default: the office-floor demo's).")  # fmt: skip
-@click.option("--scenario", type=click.Path(path_type=Path, dir_okay=False),
-              help="Scenario file (default: the office-floor demo's).")  # fmt: skip
+@demo_seed_options(
+    seeds_help="How many seeds to run (each twice: with and without LEM).",
+    config_help="Robot config with a LEM stage (default: the office-floor demo's).",
+    scenario_help="Scenario file (default: the office-floor demo's).",
+)
 @click.option("--duration", "duration_s", type=click.FloatRange(min=0.1),
               help="Simulated seconds per run (default: the scenario's).")  # fmt: skip
 @format_option

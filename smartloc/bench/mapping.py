@@ -21,6 +21,7 @@ from typing import Any
 import click
 import numpy as np
 
+from smartloc.bench._options import repeat_option
 from smartloc.bench._timing import measure, result_envelope
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
@@ -186,7 +187,7 @@ def run_benchmark(data_dir: Path, *, repeat: int = 50, features: bool = False) -
     show_default="../shared/data/laser",
     help="Folder of the Intel log, GMapping poses, relations and cmu-wean/.",
 )
-@click.option("--repeat", type=click.IntRange(min=1), default=50, show_default=True)
+@repeat_option(50)
 @click.option("--features", is_flag=True, help="Add Hough feature matching (ASF).")
 @format_option
 @click.pass_context

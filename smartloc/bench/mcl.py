@@ -19,6 +19,7 @@ from typing import Any
 import click
 import numpy as np
 
+from smartloc.bench._options import seed_option
 from smartloc.bench._timing import result_envelope, stats_from_samples
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
@@ -153,7 +154,7 @@ def run_mcl_bench(
 )
 @click.option("--theta-bins", type=click.IntRange(min=8, max=8192), help="lut headings/turn.")
 @click.option("--scans", type=click.IntRange(min=5), default=60, show_default=True)
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@seed_option()
 @format_option
 def command(
     sizes: tuple[str, ...],

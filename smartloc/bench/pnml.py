@@ -21,6 +21,7 @@ from typing import Any
 import click
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from smartloc.bench._options import mcc_models_option, pnml_dir_option, repeat_option
 from smartloc.bench._timing import measure, result_envelope
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
@@ -171,14 +172,9 @@ def _print_table(result: dict[str, Any]) -> None:
 
 
 @click.command("pnml")
-@click.option(
-    "--pnml-dir",
-    type=click.Path(path_type=Path, file_okay=False),
-    default=None,
-    help="Folder of MCC models [default: ../shared/data/pnml beside the checkout].",
-)
-@click.option("--model", "models", multiple=True, help="Model to time (repeatable) [default: all].")
-@click.option("--repeat", type=int, default=5, show_default=True, help="Samples per operation.")
+@pnml_dir_option
+@mcc_models_option("all")
+@repeat_option(5, "Samples per operation.")
 @format_option
 def command(pnml_dir: Path | None, models: Sequence[str], repeat: int, fmt: str) -> None:
     """Time reading and writing the MCC models (exit 1 when a bar fails or a round trip differs).

@@ -22,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 from pydantic import BaseModel, ConfigDict, Field
 
+from smartloc.bench._options import repeat_option, seed_option
 from smartloc.bench._timing import TimingStats, measure, result_envelope, stats_from_samples
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
@@ -229,8 +230,8 @@ def run_raycast_bench(map_path: Path, options: RaycastBenchOptions) -> dict[str,
 @click.option("--max-range", type=float, default=30.0, show_default=True, help="Metres.")
 @click.option("--theta-bins", type=int, default=None, help="Table headings per turn.")
 @click.option("--max-memory-mb", type=float, default=512.0, show_default=True)
-@click.option("--repeat", type=int, default=7, show_default=True)
-@click.option("--seed", type=int, default=0, show_default=True)
+@repeat_option(7)
+@seed_option()
 @format_option
 def command(
     map_path: Path | None,

@@ -34,6 +34,7 @@ import click
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from smartloc.bench._options import mcc_models_option, pnml_dir_option, repeat_option
 from smartloc.bench._timing import result_envelope, stats_from_samples
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
@@ -417,19 +418,8 @@ def _print_table(result: dict[str, Any]) -> None:
 
 
 @click.command("reach")
-@click.option(
-    "--pnml-dir",
-    type=click.Path(path_type=Path, file_okay=False),
-    default=None,
-    help="Folder of MCC models [default: ../shared/data/pnml].",
-)
-@click.option(
-    "--model",
-    "models",
-    multiple=True,
-    help="Model to time (repeatable) [default: Philosophers-PT-000010, SharedMemory-PT-000010,"
-    " Dekker-PT-010].",
-)
+@pnml_dir_option
+@mcc_models_option(", ".join(DEFAULT_MODELS))
 @click.option(
     "--snakes-model",
     "snakes_models",
@@ -438,9 +428,7 @@ def _print_table(result: dict[str, Any]) -> None:
     " SharedMemory-PT-000005].",
 )
 @click.option("--no-snakes", is_flag=True, help="Skip the SNAKES comparison.")
-@click.option(
-    "--repeat", type=int, default=3, show_default=True, help="Timed samples per model and side."
-)
+@repeat_option(3, "Timed samples per model and side.")
 @click.option(
     "--min-sample-seconds",
     type=float,

@@ -25,6 +25,7 @@ from typing import Any
 import click
 import numpy as np
 
+from smartloc.bench._options import seed_option
 from smartloc.bench._timing import measure, result_envelope
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 
@@ -160,7 +161,7 @@ def run_sim_bench(world_name: str, people: int, scans: int, seed: int) -> dict[s
 @click.option("--people", type=click.IntRange(min=0), default=20, show_default=True)
 @click.option("--scans", type=click.IntRange(min=10), default=1000, show_default=True,
               help="Laser scans per measurement.")  # fmt: skip
-@click.option("--seed", type=int, default=0, show_default=True)
+@seed_option()
 @format_option
 @click.pass_context
 def command(

@@ -19,6 +19,7 @@ from typing import Any
 
 import click
 
+from smartloc.bench._options import pnml_dir_option, repeat_option
 from smartloc.bench._timing import TimingStats, measure, result_envelope
 from smartloc.cli._common import emit_json, format_option, out_console
 from smartloc.errors import UserError
@@ -139,21 +140,14 @@ def run_benchmark(
 
 
 @click.command("verify")
-@click.option(
-    "--repeat", type=click.IntRange(min=1), default=5, show_default=True, help="Samples per figure."
-)
+@repeat_option(5, "Samples per figure.")
 @click.option(
     "--model",
     default=None,
     help="MCC model (folder of ../shared/data/pnml) for the CTL figures"
     " [default: Philosophers-PT-000010, skipped when absent].",
 )
-@click.option(
-    "--pnml-dir",
-    type=click.Path(path_type=Path, file_okay=False),
-    default=None,
-    help="Folder of MCC models [default: ../shared/data/pnml].",
-)
+@pnml_dir_option
 @format_option
 def command(repeat: int, model: str | None, pnml_dir: Path | None, fmt: str) -> None:
     """Time smartloc verify: the shipped net end to end, its behaviour graph, CTL on MCC graphs.
