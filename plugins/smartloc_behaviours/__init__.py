@@ -23,7 +23,7 @@ from __future__ import annotations
 import shutil
 import subprocess
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -32,6 +32,7 @@ from smartloc.hookspecs import (
     BehaviourSpec,
     Control,
     NoOptions,
+    Region,
     RegionControl,
     SetupContext,
     hookimpl,
@@ -166,6 +167,13 @@ class SeedOptions(BaseModel):
         " region changes (the region localizer now locates another subdivision), so an early"
         " wrong location is corrected; False: seed once per marking [G].",
     )
+    reseed_when: Literal["best_changes", "best_leaves_parts"] = Field(
+        "best_changes",
+        description="With reseed_on_change, what counts as another located region:"
+        " 'best_changes', another best subdivision; 'best_leaves_parts', a best subdivision"
+        " that is none of the parts seeded last (a region with weighted parts, the lem"
+        " localizer's region: posterior; a plain region is its own one part) [G].",
+    )
 
 
 class SeedBehaviour:
@@ -183,6 +191,8 @@ class SeedBehaviour:
         self._warned = False
         #: The region seeded while the action holds (``None``: not seeded yet).
         self._region_id: str | None = None
+        #: The ids of that region's parts (itself for a plain region).
+        self._part_ids: frozenset[str] = frozenset()
         #: ``(cycle, region id, seeded localizer names)`` of every seeding, in order.
         self.seedings: list[tuple[int, str, tuple[str, ...]]] = []
 
@@ -204,7 +214,7 @@ class SeedBehaviour:
         regions = control.located_regions()
         name = self.options.localizer
         region = regions.get(name) if name is not None else next(iter(regions.values()), None)
-        if seeded and (region is None or region.id == self._region_id):
+        if seeded and (region is None or not self._another(region)):
             return  # reseed_on_change: still the seeded region, or none located this cycle
         if region is None:
             if not self._warned:
@@ -216,8 +226,26 @@ class SeedBehaviour:
             return
         names = control.seed_in_region(region)
         self._region_id = region.id
+        self._part_ids = _part_ids(region)
         self.seedings.append((control.cycle, region.id, names))
         self._log.info("seed: %s seeded inside %s", ", ".join(names) or "nothing", region.id)
+
+    def _another(self, region: Region) -> bool:
+        """Whether ``region`` counts as another located region than the one seeded."""
+        if self.options.reseed_when == "best_leaves_parts":
+            return region.id not in self._part_ids
+        return region.id != self._region_id
+
+
+def _part_ids(region: Region) -> frozenset[str]:
+    """The ids of a region's weighted parts (``parts``, as LEM's posterior has), else its own.
+
+    Read structurally, like MCL's ``WeightedRegions``, so this plugin needs neither.
+    """
+    parts = getattr(region, "parts", None)
+    if not parts:
+        return frozenset({region.id})
+    return frozenset(str(p.id) for p in parts)
 
 
 class SpeechOptions(BaseModel):

@@ -14,7 +14,8 @@ the best) and ``lem_located`` (1 when ``lem_p_best ≥ locate_threshold`` for at
 subdivision (its id and polygon), which the ``seed`` behaviour passes on to MCL; with
 ``region: posterior`` it is a :class:`SubdivisionPosterior`: the most probable subdivision
 with, as weighted parts, the fewest most probable subdivisions holding ``posterior_mass`` of
-``P_final``, so MCL is seeded in each in proportion to its probability.
+``P_final`` (at most ``posterior_max_parts``), so MCL is seeded in each in proportion to its
+probability.
 
 ``lem_monitor`` raises ``SubdivisionLocated`` on every cycle in which a localizer reports
 ``lem_located = 1`` (a level, not an edge: the net decides what to do with it).
@@ -170,6 +171,15 @@ class LemLocalizerOptions(BaseModel):
         le=1,
         description="With region: posterior, the share of P_final the parts hold (fraction) [G].",
     )
+    posterior_max_parts: int | None = Field(
+        None,
+        ge=1,
+        description=(
+            "With region: posterior, at most this many parts (the most probable; P_final is"
+            " flat after a short window, so posterior_mass alone may keep most of the map);"
+            " none: as many as posterior_mass needs [G]."
+        ),
+    )
     use_orientation: bool = Field(True, description="Use p_dir in Eq. (8).")
     bayes: BayesOptions = Field(default_factory=BayesOptions)
     ring_tolerance_m: float = Field(
@@ -227,8 +237,9 @@ class SubdivisionPosterior(Region):
 
     ``id`` and ``polygon`` are the most probable subdivision's (a consumer that does not know
     parts seeds there); ``parts`` are the fewest most probable subdivisions holding the
-    localizer's ``posterior_mass`` of ``P_final``, most probable first, and ``part_weights``
-    their ``P_final`` (not renormalised). MCL reads them through its ``WeightedRegions``.
+    localizer's ``posterior_mass`` of ``P_final`` (at most ``posterior_max_parts``), most
+    probable first, and ``part_weights`` their ``P_final`` (not renormalised). MCL reads them
+    through its ``WeightedRegions``.
     """
 
     parts: tuple[Region, ...]
@@ -408,6 +419,7 @@ class LemLocalizer:
         if self.options.region == "best":
             return Region(ids[j], polygons[j])
         picked = posterior_parts(self.final, self.options.posterior_mass)
+        picked = picked[: self.options.posterior_max_parts]
         if picked[0] != j:  # j is the best already; keep it first either way
             picked = np.concatenate([[j], picked[picked != j]])
         return SubdivisionPosterior(

@@ -15,7 +15,7 @@ import logging
 import math
 import traceback
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Literal, TypeVar
 
 import numpy as np
@@ -230,7 +230,7 @@ def _check_region(value: Any, who: str) -> Region:
     poly = np.asarray(value.polygon, dtype=np.float64)
     if poly.ndim != 2 or poly.shape[1] != 2 or len(poly) < 3 or not np.all(np.isfinite(poly)):
         raise PluginOutputError(f"{who}: region polygon must be a finite (K >= 3, 2) array")
-    return Region(value.id, poly)
+    return replace(value, polygon=poly)  # a Region subclass keeps its extra fields (LEM's parts)
 
 
 def check_monitor_output(value: Any, who: str) -> MonitorOutput:

@@ -123,3 +123,25 @@ def test_first_step_s_brings_only_the_first_step_forward(
 def test_first_step_s_must_be_positive() -> None:
     with pytest.raises(ValidationError, match="first_step_s"):
         LemLocalizerOptions(lemset="x.npz", update_every_s=0.5, first_step_s=0.0)
+
+
+def test_the_runtime_check_keeps_the_posterior_parts(office_world: Any, office_lemset: Any) -> None:
+    from smartloc.runtime.faults import check_estimate
+
+    loc, _ = _run(
+        office_lemset,
+        office_world,
+        locate_threshold=1e-6,
+        stable_cycles=1,
+        update_every_s=0.5,
+        region="posterior",
+        posterior_max_parts=3,
+    )
+    est = loc.estimate()
+    checked = check_estimate(est, "localizer 'lem'").region
+    assert isinstance(checked, SubdivisionPosterior) and est.region is not None
+    assert [p.id for p in checked.parts] == [p.id for p in est.region.parts]
+    assert len(checked.parts) == 3
+    assert np.array_equal(
+        checked.part_weights, loc.final[[office_lemset.ids.index(p.id) for p in checked.parts]]
+    )
