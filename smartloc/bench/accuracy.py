@@ -9,6 +9,8 @@ primary localizer's sensor model changed between the models:
   beams, sigma_hit 0.1 m, the default motion noise, no tempering, no refinement), the scale
   the issue quotes;
 - ``likelihood_field``: the shipped config;
+- ``agreement``: the shipped config with the estimate refinement by beam agreement
+  (``refine: {method: agreement}``, ``smartloc_mcl.refine``);
 - ``risf`` / ``risf_asf``: the paper's RISF and RISF x ASF weights on the same config, ray
   cast with a 90-heading lookup table.
 
@@ -88,6 +90,7 @@ MODELS: dict[str, dict[str, Any]] = {
         "refine_steps": None,
     },
     "likelihood_field": {},
+    "agreement": {"refine": {"method": "agreement"}},
     "risf": {"sensor_model": "risf", **_LUT},
     "risf_asf": {"sensor_model": "risf_asf", **_LUT},
 }
@@ -245,7 +248,9 @@ def _global(model: dict[str, Any], starts: int, seed: int) -> dict[str, Any]:
     }
 
 
-def _ceiling(grid: Any, log: Path, later: list[dict[str, Any]]) -> dict[str, Any]:
+def _ceiling(
+    grid: Any, log: Path, later: list[dict[str, Any]], start_scan: int = 0
+) -> dict[str, Any]:
     """The best reachable reliability near the published pose on every n-th later scan."""
     from smartloc.io.robot_log import read_log
     from smartloc.maps.raycast import make_raycaster
@@ -255,7 +260,10 @@ def _ceiling(grid: Any, log: Path, later: list[dict[str, Any]]) -> dict[str, Any
     raycaster = make_raycaster(grid, "edt")
     picked = [c for c in later[:: search.every] if c["pose"] is not None]
     best = np.array(
-        [best_reliability_near(raycaster, scans[c["cycle"]], c["pose"], search)[0] for c in picked]
+        [
+            best_reliability_near(raycaster, scans[start_scan + c["cycle"]], c["pose"], search)[0]
+            for c in picked
+        ]
     )
     if not best.size:
         return {"scans": 0}
@@ -270,7 +278,13 @@ def _ceiling(grid: Any, log: Path, later: list[dict[str, Any]]) -> dict[str, Any
 
 
 def build_wean_map(
-    log: Path, out: Path, *, resolution: float = 0.05, trajectory: Path | None = None
+    log: Path,
+    out: Path,
+    *,
+    resolution: float = 0.05,
+    trajectory: Path | None = None,
+    start_scan: int = 0,
+    max_scans: int | None = None,
 ) -> dict[str, Any]:
     """Build a map from a Wean log and write it as a ROS map, like ``smartloc map build``.
 
@@ -284,9 +298,11 @@ def build_wean_map(
         out: The ``map.yaml`` to write (its ``map.pgm`` beside it); overwritten.
         resolution: Cell size, metres.
         trajectory: Also write the registered pose of every scan there (TUM).
+        start_scan: Skip the first scans (``map build --start-scan``).
+        max_scans: Use at most this many scans from ``start_scan`` on (``--max-scans``).
 
     Returns:
-        ``{"log", "scans", "accepted", "discarded", "resolution_m", "seconds"}``.
+        ``{"log", "start_scan", "scans", "accepted", "discarded", "resolution_m", "seconds"}``.
     """
     from smartloc.io.robot_log import read_log
     from smartloc.mapping import MapBuilder, MapBuilderOptions
@@ -297,7 +313,8 @@ def build_wean_map(
     builder = MapBuilder(
         MapBuilderOptions(himm=HimmOptions(method="modified", resolution=resolution))
     )
-    builder.add_all(read_log(_need(log)).scans)
+    end = None if max_scans is None else start_scan + max_scans
+    builder.add_all(read_log(_need(log)).scans[start_scan:end])
     write_ros_map(builder.grid.to_occupancy_grid(), out, overwrite=True)
     if trajectory is not None:
         from smartloc.io.tum import write_tum
@@ -306,6 +323,7 @@ def build_wean_map(
     summary = builder.summary()
     return {
         "log": log.name,
+        "start_scan": start_scan,
         "scans": summary["scans"],
         "accepted": summary["accepted"],
         "discarded": summary["discarded"],
@@ -404,6 +422,8 @@ def wean_bar(
     config: Path | None = None,
     ceiling: bool = True,
     reference: Path | None = None,
+    start_scan: int = 0,
+    max_scans: int | None = None,
 ) -> dict[str, Any]:
     """The issue's Wean bar for one log on one map: a global replay, then the later scans.
 
@@ -416,6 +436,8 @@ def wean_bar(
         ceiling: Also search the reliability ceiling (:func:`best_reliability_near`).
         reference: A reference trajectory in the map's frame (:func:`registered_reference`);
             only compared, never given to the localizer.
+        start_scan: Skip the first scans of the log (``replay --start-scan``).
+        max_scans: Replay at most this many scans (``replay --max-scans``).
 
     Returns:
         The map and log names, the scans, the convergence, :func:`later_scan_figures`, the
@@ -437,6 +459,8 @@ def wean_bar(
             global_localization=True,
             primary_options=model,
             seed=seed,
+            start_scan=start_scan,
+            max_scans=max_scans,
         )
     )
     grid = load_map(map_path)
@@ -447,10 +471,11 @@ def wean_bar(
     return {
         "log": log.name,
         "map": map_path.name,
+        "start_scan": start_scan,
         "scans": result.summary["cycles"],
         "converged_after_scans": conv,
         **figures,
-        "reliability_ceiling": _ceiling(grid, log, later) if ceiling else {"scans": 0},
+        "reliability_ceiling": _ceiling(grid, log, later, start_scan) if ceiling else {"scans": 0},
         "position_error_m": result.summary["position_error_m"],
         "wrong_absolute_poses": result.summary["wrong_absolute_poses"],
         "pose_source_share": result.summary["pose_source_share"],
@@ -518,6 +543,57 @@ def _wean_built(model: dict[str, Any], seed: int, *, checks: bool) -> dict[str, 
     return out
 
 
+#: The same-day splits of robotdata1 (713 scans): the robot drives the corridor out from the
+#: side room to its east end (scans 0-224), back west past the side room (225-424), to the
+#: west end and back (425-712). Each split maps one part and localizes globally on another
+#: part that drives the same corridor: ``(name, map scans, localized scans)`` as
+#: ``(start, count)``, count None = to the end.
+WEAN_SPLITS: tuple[tuple[str, tuple[int, int | None], tuple[int, int | None]], ...] = (
+    ("later_part_map", (225, None), (0, 225)),
+    ("earlier_part_map", (0, 225), (225, 200)),
+)
+
+
+def _wean_split(model: dict[str, Any], seed: int) -> dict[str, Any]:
+    """robotdata1 on maps built from another part of robotdata1 (:data:`WEAN_SPLITS`).
+
+    Same-day maps that are not self-referential: the localized scans never went into the
+    map. The reference is robotdata1's whole registered trajectory carried into each split
+    map's frame (:func:`registered_reference`). They never judge the bar: each localizes a
+    part of the log, not the whole log.
+    """
+    log1 = _DATA / "cmu-wean" / "robotdata1.log.gz"
+    config = _ROOT / "configs" / "replay_wean.yaml"
+    out: dict[str, Any] = {}
+    with tempfile.TemporaryDirectory(prefix="smartloc-wean-") as tmp:
+        t = Path(tmp)
+        whole = t / "robotdata1.yaml"
+        build_wean_map(log1, whole, trajectory=t / "robotdata1.tum")
+        for name, (m_start, m_count), (l_start, l_count) in WEAN_SPLITS:
+            split_map = t / f"{name}.yaml"
+            built = build_wean_map(log1, split_map, start_scan=m_start, max_scans=m_count)
+            ref = t / f"{name}.tum"
+            fit = registered_reference(t / "robotdata1.tum", whole, split_map, ref)
+            case = wean_bar(
+                log1,
+                split_map,
+                model,
+                seed,
+                config=config,
+                reference=ref,
+                start_scan=l_start,
+                max_scans=l_count,
+            )
+            case["map_build"] = built
+            case["reference"] = {
+                "from": "robotdata1 registered (all scans), laid onto the split map",
+                **fit,
+            }
+            case["judges_the_bar"] = False
+            out[name] = case
+    return out
+
+
 def run_accuracy_bench(
     models: list[str],
     global_models: list[str],
@@ -527,6 +603,7 @@ def run_accuracy_bench(
     seed: int,
     wean_built: bool = True,
     wean_checks: bool = False,
+    wean_split: bool = False,
 ) -> dict[str, Any]:
     """Run the cases for the given models (see the module docstring).
 
@@ -539,14 +616,21 @@ def run_accuracy_bench(
         wean_built: With ``wean``, also the built-map case (robotdata1 on a map built from
             robotdata2), which then judges the Wean bar.
         wean_checks: With ``wean_built``, the cross-check and the self-map upper bound.
+        wean_split: With ``wean``, also the same-day split maps (:func:`_wean_split`).
 
     Returns:
         ``{"tracking": {model: ...}, "global": {model: ...}, "wean": {model: ...},
-        "wean_built": {model: ...}, "bars_passed": bool | None}`` (None when the shipped
-        model was not run). The Wean bar is judged on the built map when it ran, else on
-        ``wean.dat``.
+        "wean_built": {model: ...}, "wean_split": {model: ...}, "bars_passed": bool |
+        None}`` (None when the shipped model was not run). The Wean bar is judged on the
+        built map when it ran, else on ``wean.dat``; the split maps never judge it.
     """
-    out: dict[str, Any] = {"tracking": {}, "global": {}, "wean": {}, "wean_built": {}}
+    out: dict[str, Any] = {
+        "tracking": {},
+        "global": {},
+        "wean": {},
+        "wean_built": {},
+        "wean_split": {},
+    }
     for name in models:
         out["tracking"][name] = _tracking(MODELS[name], seed)
     for name in global_models:
@@ -555,6 +639,8 @@ def run_accuracy_bench(
             out["wean"][name] = _wean(MODELS[name], seed)
             if wean_built:
                 out["wean_built"][name] = _wean_built(MODELS[name], seed, checks=wean_checks)
+            if wean_split:
+                out["wean_split"][name] = _wean_split(MODELS[name], seed)
     judged = ("tracking", "global", "wean_built" if out["wean_built"] else "wean")
     verdicts = [out[case][SHIPPED]["passed"] for case in judged if SHIPPED in out[case]]
     out["bars_passed"] = all(verdicts) if verdicts else None
@@ -595,6 +681,13 @@ def run_accuracy_bench(
     help="Also robotdata2 on a map from robotdata1, and robotdata1 on its own map (an upper "
     "bound, never the bar).",
 )
+@click.option(
+    "--wean-split/--no-wean-split",
+    default=False,
+    show_default=True,
+    help="Also robotdata1 on same-day maps built from another part of robotdata1 (scans "
+    "0-224 on a map of 225-712, and 225-424 on a map of 0-224); never the bar.",
+)
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
 @format_option
 def command(
@@ -604,6 +697,7 @@ def command(
     wean: bool,
     wean_built: bool,
     wean_checks: bool,
+    wean_split: bool,
     seed: int,
     fmt: str,
 ) -> None:
@@ -621,6 +715,8 @@ def command(
       smartloc bench accuracy --model likelihood_field --global-model likelihood_field --no-wean
       smartloc bench accuracy --model likelihood_field --global-model likelihood_field \\
           --starts 1 --wean-checks --format json
+      smartloc bench accuracy --model likelihood_field --global-model likelihood_field \\
+          --starts 1 --no-wean-built --wean-split --format json
     """
     results = run_accuracy_bench(
         list(models),
@@ -630,6 +726,7 @@ def command(
         seed=seed,
         wean_built=wean_built,
         wean_checks=wean_checks,
+        wean_split=wean_split,
     )
     envelope = result_envelope(
         "accuracy",
@@ -641,6 +738,7 @@ def command(
             "wean": wean,
             "wean_built": wean_built,
             "wean_checks": wean_checks,
+            "wean_split": wean_split,
             "seed": seed,
         },
         notes=[
@@ -673,6 +771,9 @@ def command(
             ):
                 if key in r:
                     _print_wean(console, f"  {label}", r[key])
+        for name, r in results["wean_split"].items():
+            for key, case in r.items():
+                _print_wean(console, f"Wean split     {name:>16} {key}", case)
     if results["bars_passed"] is False:
         raise SystemExit(EXIT_CHECK_FAILED)
 
