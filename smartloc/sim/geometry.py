@@ -395,20 +395,7 @@ def cast_rays(
     org = np.empty((ang.shape[0], 2))
     org[:, 0] = float(origin[0])
     org[:, 1] = float(origin[1])
-    out_r = np.empty(ang.shape[0])
-    out_c = np.empty(ang.shape[0])
-    _cast_kernel(
-        org,
-        ang,
-        np.ascontiguousarray(shapes.segments),
-        np.ascontiguousarray(shapes.arcs),
-        np.ascontiguousarray(shapes.discs),
-        _extra(extra_discs),
-        float(max_range),
-        out_r,
-        out_c,
-    )
-    return out_r, out_c
+    return cast_rays_from(org, ang, shapes, max_range, extra_discs)
 
 
 def cast_rays_from(

@@ -13,18 +13,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from smartloc.bench.sim import PIONEER_P3DX_MM_DEG as PIONEER_MM_DEG
 from smartloc.se2 import Pose2D
 from smartloc.sim.geometry import Shapes, cast_rays, cast_rays_from, cast_rays_reference
 from smartloc.sim.sensors import SonarOptions, simulate_sonar
 from smartloc.sim.world import load_world
-
-#: ARIA's p3dx sonar mounts, millimetres and degrees (as docs/simulator.md lists them).
-PIONEER_MM_DEG = (
-    (69, 136, 90), (114, 119, 50), (148, 78, 30), (166, 27, 10),
-    (166, -27, -10), (148, -78, -30), (114, -119, -50), (69, -136, -90),
-    (-157, -136, -90), (-203, -119, -130), (-237, -78, -150), (-255, -27, -170),
-    (-255, 27, 170), (-237, 78, 150), (-203, 119, 130), (-157, 136, 90),
-)  # fmt: skip
 
 
 @pytest.fixture(scope="module")
