@@ -195,6 +195,9 @@ class SeedBehaviour:
         self._part_ids: frozenset[str] = frozenset()
         #: ``(cycle, region id, seeded localizer names)`` of every seeding, in order.
         self.seedings: list[tuple[int, str, tuple[str, ...]]] = []
+        #: The ids of each seeding's region parts, in the order of ``seedings`` (a plain
+        #: region: its own id).
+        self.seeded_parts: list[tuple[str, ...]] = []
 
     def apply(self, actions: Mapping[str, ActionValue], control: Control) -> None:
         """Seed on the cycle the action appears (or the first later one with a region)."""
@@ -227,6 +230,7 @@ class SeedBehaviour:
         names = control.seed_in_region(region)
         self._region_id = region.id
         self._part_ids = _part_ids(region)
+        self.seeded_parts.append(_part_order(region))
         self.seedings.append((control.cycle, region.id, names))
         self._log.info("seed: %s seeded inside %s", ", ".join(names) or "nothing", region.id)
 
@@ -237,15 +241,19 @@ class SeedBehaviour:
         return region.id != self._region_id
 
 
-def _part_ids(region: Region) -> frozenset[str]:
+def _part_order(region: Region) -> tuple[str, ...]:
     """The ids of a region's weighted parts (``parts``, as LEM's posterior has), else its own.
 
     Read structurally, like MCL's ``WeightedRegions``, so this plugin needs neither.
     """
     parts = getattr(region, "parts", None)
     if not parts:
-        return frozenset({region.id})
-    return frozenset(str(p.id) for p in parts)
+        return (region.id,)
+    return tuple(str(p.id) for p in parts)
+
+
+def _part_ids(region: Region) -> frozenset[str]:
+    return frozenset(_part_order(region))
 
 
 class SpeechOptions(BaseModel):

@@ -256,6 +256,7 @@ def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
     judged = [(p, p["lem"]["lem_best"]) for p in pairs if "lem_best" in p["lem"]]
     right_from = [best["right_from"] for _, best in judged]
     seeded = [p["lem"]["seeded_right"] for p in pairs if p["lem"]["seeded_right"] is not None]
+    in_parts = [p["lem"].get("seeded_parts_right") for p in pairs]
     return {
         "seeds": len(pairs),
         "median_lem": m_lem,
@@ -271,6 +272,10 @@ def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
         "located_right": sum(located),
         "seeded": len(seeded),
         "seeded_right": sum(seeded),
+        "seeded_parts_right": sum(bool(x) for x in in_parts),
+        "median_seeded_parts": _median(
+            [float(len(p["lem"]["seeded_parts"])) for p in pairs if p["lem"].get("seeded_parts")]
+        ),
         "wrong_absolute_lem": sum(p["lem"]["wrong_absolute"] for p in pairs),
         "wrong_absolute_global": sum(p["global"]["wrong_absolute"] for p in pairs),
         "lem_right_at_first_step": sum(bool(best["right_at_first_step"]) for _, best in judged),
@@ -409,7 +414,23 @@ def _pair(
         if name == "lem":
             cells = tuple((c.id, c.polygon) for c in demo.world.cells)
             row[name]["lem_best"] = lem_right_from(result.records, cells)
+            row[name].update(_seeded_parts(demo, row[name].get("seeded_truth")))
     return row
+
+
+def _seeded_parts(demo: Any, truth: str | None) -> dict[str, Any]:
+    """The first seeding's region parts and whether they held the robot's subdivision.
+
+    A plain region is its own one part; LEM's ``region: posterior`` has several (``None``
+    values: no seeding).
+    """
+    from smartloc_behaviours import SeedBehaviour
+
+    for part, _ in demo.runtime.behaviours:
+        if isinstance(part.obj, SeedBehaviour) and part.obj.seeded_parts:
+            parts = list(part.obj.seeded_parts[0])
+            return {"seeded_parts": parts, "seeded_parts_right": truth in parts}
+    return {"seeded_parts": None, "seeded_parts_right": None}
 
 
 def _rate(demo: Any) -> float:
@@ -473,7 +494,9 @@ def command(
         )
         console.print(
             f"located right {bar['located_right']} of {bar['located']}, seeded right"
-            f" {bar['seeded_right']} of {bar['seeded']}; wrong absolute poses"
+            f" {bar['seeded_right']} of {bar['seeded']} (the seeded parts, a median"
+            f" {bar['median_seeded_parts']} subdivisions, held the robot in"
+            f" {bar['seeded_parts_right']}); wrong absolute poses"
             f" {bar['wrong_absolute_lem']} with LEM, {bar['wrong_absolute_global']} without"
         )
         console.print(

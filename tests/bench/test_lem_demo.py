@@ -78,6 +78,8 @@ def _pair(lem: int, glob: int, seeded: bool | None, *, censored: bool = False) -
             "wrong_absolute": 1,
             "located_right": seeded,
             "seeded_right": seeded,
+            "seeded_parts": None if seeded is None else ["E1", "E2"],
+            "seeded_parts_right": None if seeded is None else True,
         },
         "global": {"time_to_absolute": glob, "censored": False, "wrong_absolute": 2},
     }
@@ -90,6 +92,7 @@ def test_judge_pairs_medians_ratio_and_bar() -> None:
     assert bar["ratio"] == 0.5 and bar["required_ratio"] == BAR_RATIO and bar["ok"]
     assert (bar["lem_faster"], bar["lem_slower"], bar["never_lem"]) == (2, 1, 1)
     assert (bar["seeded"], bar["seeded_right"]) == (2, 1)
+    assert (bar["seeded_parts_right"], bar["median_seeded_parts"]) == (2, 2.0)
     assert (bar["wrong_absolute_lem"], bar["wrong_absolute_global"]) == (3, 6)
     slower = judge_pairs([_pair(30, 40, True)])
     assert slower["ratio"] == 0.75 and not slower["ok"]
@@ -109,6 +112,10 @@ def test_tiny_run_gives_pure_json_with_both_variants(tmp_path: Path) -> None:
         assert 1 <= row["time_to_absolute"] <= 20
         assert row["censored"] == (row["first_right_absolute"] is None)
     assert "seeded_right" in pair["lem"] and "seeded_right" not in pair["global"]
+    parts = pair["lem"]["seeded_parts"]
+    assert (parts is None) == (pair["lem"]["seeded_at"] is None)
+    if parts is not None:
+        assert parts[0] == pair["lem"]["seeded_region"]
     assert set(pair["lem"]["lem_best"]) == {"first_step", "right_at_first_step", "right_from"}
     assert doc["results"]["lemset_build_seconds"] > 0
     bar = doc["results"]["bar"]

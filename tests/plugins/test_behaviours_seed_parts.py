@@ -43,6 +43,7 @@ def test_best_leaves_parts_reseeds_only_when_the_best_is_no_seeded_part() -> Non
     behaviour.apply(ACT, control)
     assert control.seeded == ["a", "c", "a"]
     assert [s[1] for s in behaviour.seedings] == ["a", "c", "a"]
+    assert behaviour.seeded_parts == [("a", "b"), ("c", "b"), ("a", "c")]
 
 
 def test_best_changes_reseeds_on_every_new_best_even_inside_the_parts() -> None:
@@ -62,6 +63,7 @@ def test_a_plain_region_is_its_own_one_part() -> None:
     control.regions = {"lem": Region("b", ROOM_B)}
     behaviour.apply(ACT, control)
     assert control.seeded == ["a", "b"]
+    assert behaviour.seeded_parts == [("a",), ("b",)]
 
 
 def test_reseed_when_is_checked() -> None:
