@@ -43,7 +43,7 @@ from smartloc.demo.scenario import (
     load_scenario,
 )
 from smartloc.demo.story import LemContext, Story, tell_story
-from smartloc.errors import ConfigError
+from smartloc.errors import ConfigError, Diagnostic
 from smartloc.registry import Registry, build_registry
 from smartloc.runtime import CycleRecord, LoadedConfig, Runtime, load_config
 from smartloc.runtime.setup import source_generator
@@ -184,16 +184,46 @@ def start_pose(
     return draw_start(world, scenario.start_clearance_m, rng)
 
 
-def _check_people(loaded: LoadedConfig, opts: SimulatorSourceOptions, world: SimWorld) -> None:
+#: Where a world without a demo of its own is shown how to get one.
+_OWN_WORLD_DOC = "docs/simulator.md, 'The demo in your own world'"
+
+
+def _check_people(
+    loaded: LoadedConfig, opts: SimulatorSourceOptions, world: SimWorld, *, borrowed: bool
+) -> None:
     most = world.model.people.max_count
     if opts.people is not None and opts.people > most:
+        where = str(loaded.path) if loaded.path is not None else "<config>"
+        hint = f"give a config for this world (--config) with `people: {most}` or fewer"
+        if borrowed:
+            hint = (
+                f"world {world.name!r} has no demo of its own, so the hall's config was used:"
+                f" copy {where}, set `world:` to your world file and `people: {most}` or fewer"
+                f" in its source options, and give it with --config ({_OWN_WORLD_DOC})"
+            )
         raise ConfigError.single(
             f"the config asks for {opts.people} people but world {world.name!r} has room for"
             f" 0..{most}",
-            file=str(loaded.path) if loaded.path is not None else "<config>",
+            file=where,
             path=("source", "options", "people"),
-            hint=f"give a config for this world (--config) with `people: {most}` or fewer",
+            hint=hint,
         )
+
+
+def _load_scenario_for(path: Path, world: SimWorld, *, borrowed: bool) -> DemoScenario:
+    """The scenario, with a last line saying why the hall's one was read for another world."""
+    try:
+        return load_scenario(path, world)
+    except ConfigError as exc:
+        if not borrowed:
+            raise
+        why = Diagnostic(
+            f"world {world.name!r} has no demo of its own, so the hall's scenario was used",
+            file=str(path),
+            hint="write a scenario for your world (crowds, kidnaps, duration) and give it with"
+            f" --scenario ({_OWN_WORLD_DOC})",
+        )
+        raise ConfigError([*exc.diagnostics, why], exc.summary) from None
 
 
 def prepare_demo(
@@ -243,8 +273,10 @@ def prepare_demo(
     if world is None and not candidate.is_absolute():
         candidate = loaded.base_dir / candidate
     base = load_world(candidate if candidate.is_file() else name)
-    _check_people(loaded, opts, base)
-    story_scenario = load_scenario(scenario_path, base)
+    # a world without a bundled demo runs under the hall's config and scenario unless given
+    own = name in DEMO_WORLDS
+    _check_people(loaded, opts, base, borrowed=config is None and not own)
+    story_scenario = _load_scenario_for(scenario_path, base, borrowed=scenario is None and not own)
     run_seed = loaded.config.seed if seed is None else seed
     if sim_seed is None:
         sim_seed = (

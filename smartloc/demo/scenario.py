@@ -33,7 +33,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from smartloc.errors import ConfigError, Diagnostic
 from smartloc.filekinds import other_kind
 from smartloc.sim.geometry import point_in_polygon
-from smartloc.sim.world import CrowdEvent, KidnapEvent, SimWorld, build_world
+from smartloc.sim.world import CrowdEvent, KidnapEvent, SimWorld, build_world, inside_building
 from smartloc.yamlfile import LocatedYaml, load_yaml, validate_located
 
 __all__ = [
@@ -120,7 +120,39 @@ def scenario_world_diagnostics(scenario: DemoScenario, world: SimWorld) -> list[
     """
     out: list[Diagnostic] = []
     radius = world.model.robot.radius_m
+    most = world.model.people.max_count
+    for i, crowd in enumerate(scenario.crowds):
+        if crowd.count > most:
+            out.append(
+                Diagnostic(
+                    f"a crowd of {crowd.count} people, but world {world.name!r} holds at most"
+                    f" {most} (its people.max_count)",
+                    path=("crowds", i, "count"),
+                    hint=f"gather {most} people or fewer, or raise people.max_count in the world",
+                )
+            )
+    places: list[tuple[tuple[str | int, ...], str, tuple[float, float, float]]] = []
     if isinstance(scenario.start, tuple):
+        places.append((("start",), "start", scenario.start))
+    places.extend(
+        (("kidnaps", i, "to"), "kidnap target", k.to) for i, k in enumerate(scenario.kidnaps)
+    )
+    inside = inside_building(world) if places else None
+    outside: set[tuple[str | int, ...]] = set()
+    for path, what, (x, y, _) in places:
+        if inside is not None and not inside(x, y):
+            outside.add(path)
+            xmin, ymin, xmax, ymax = world.bounds
+            out.append(
+                Diagnostic(
+                    f"{what} ({x}, {y}) is outside the walls of world {world.name!r} (it spans"
+                    f" x {xmin:g}..{xmax:g} m, y {ymin:g}..{ymax:g} m)",
+                    path=path,
+                    hint="choose a free place inside the walls (see `smartloc world render`);"
+                    " a scenario written for another world does not fit this one",
+                )
+            )
+    if isinstance(scenario.start, tuple) and ("start",) not in outside:
         x, y, _ = scenario.start
         if world.clearance_at(x, y) < radius:
             out.append(
@@ -133,7 +165,7 @@ def scenario_world_diagnostics(scenario: DemoScenario, world: SimWorld) -> list[
             )
     for i, kidnap in enumerate(scenario.kidnaps):
         x, y, _ = kidnap.to
-        if world.clearance_at(x, y) < radius:
+        if ("kidnaps", i, "to") not in outside and world.clearance_at(x, y) < radius:
             out.append(
                 Diagnostic(
                     f"kidnap target ({x}, {y}) is within the robot's radius ({radius} m) of a"

@@ -56,6 +56,7 @@ __all__ = [
     "build_world",
     "bundled_worlds",
     "bundled_worlds_dir",
+    "inside_building",
     "load_world",
     "with_events",
     "world_checks",
@@ -385,8 +386,18 @@ def _path_clearance(
     return float(clear[k]), q[k]
 
 
-def _inside_building(world: SimWorld) -> Callable[[float, float], bool]:
-    """A test for "in the free space connected to the robot's start" (from the raster)."""
+def inside_building(world: SimWorld) -> Callable[[float, float], bool]:
+    """A test for "inside the walls, in free space", on the world's raster (cells >= 0.1 m).
+
+    A point beyond the outer walls has a positive clearance too; this is the check that says
+    it is outside (goals, kidnap targets and demo scenarios use it).
+
+    Args:
+        world: The world.
+
+    Returns:
+        ``inside(x, y)``: True where the raster cell of ``(x, y)`` is free.
+    """
     from smartloc.sim.rasterize import rasterize_world
 
     grid = rasterize_world(world, max(world.model.grid_resolution_m, 0.1))
@@ -464,7 +475,7 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                 hint="move the start into free space",
             )
         )
-    inside = _inside_building(world)
+    inside = inside_building(world)
     for i, goal in enumerate(model.goals):
         if not inside(goal[0], goal[1]):
             out.append(
