@@ -13,6 +13,11 @@ from smartloc.cli._common import emit_json, format_option, out_console
 __all__ = ["world"]
 
 
+def _count(n: int, noun: str) -> str:
+    """``1 route``, ``2 routes``."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def _describe(name: str) -> dict[str, Any]:
     from smartloc.sim.world import load_world
 
@@ -94,7 +99,7 @@ def check(world_name: str, fmt: str) -> None:
     else:
         out_console().print(
             f"{info['source']}: ok ({info['size_m'][0]:g} m × {info['size_m'][1]:g} m, "
-            f"{info['subdivisions']} subdivisions, {info['routes']} routes)"
+            f"{_count(info['subdivisions'], 'subdivision')}, {_count(info['routes'], 'route')})"
         )
 
 
