@@ -18,12 +18,13 @@ __all__ = ["lem"]
 
 @click.group()
 def lem() -> None:
-    """LEM global localization: build and draw the offline LEM set (docs/lem.md).
+    """LEM global localization: build and draw the offline LEM set, manage its cache (docs/lem.md).
 
     \b
     Examples:
       smartloc lem build office_floor --out office.npz
       smartloc lem render office.npz --out office_lem.png
+      smartloc lem cache list
     """
 
 
