@@ -327,6 +327,7 @@ def run_lem_demo_bench(
     scenario: Path | None = None,
     duration_s: float | None = None,
     on_seed: Callable[[dict[str, Any]], None] | None = None,
+    baseline_config: Path | None = None,
 ) -> dict[str, Any]:
     """Run the office-floor demo with and without LEM seeding for each seed.
 
@@ -337,6 +338,9 @@ def run_lem_demo_bench(
         scenario: Scenario (default: the office floor's bundled one).
         duration_s: Run only this many simulated seconds (default: the scenario's).
         on_seed: Called with each seed's pair (progress).
+        baseline_config: The global run's robot config, without its LEM stage (default:
+            ``config``'s). With another file the two variants differ in more than the LEM
+            stage (e.g. MCL's sample count); the result says so in ``params`` and ``notes``.
 
     Returns:
         The JSON-ready benchmark result (``results.bar.ok`` says whether the bar holds).
@@ -350,7 +354,9 @@ def run_lem_demo_bench(
     registry = build_registry()
     config_path = config if config is not None else bundled_config_path("office_floor")
     scenario_path = scenario if scenario is not None else bundled_scenario_path("office_floor")
-    baseline = without_lem_stage(config_path, registry)
+    baseline = without_lem_stage(
+        baseline_config if baseline_config is not None else config_path, registry
+    )
     pairs: list[dict[str, Any]] = []
     t_all = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="smartloc-lem-demo-") as tmp:
@@ -375,8 +381,21 @@ def run_lem_demo_bench(
             "config": str(config) if config else "bundled office_floor",
             "scenario": str(scenario) if scenario else "bundled office_floor",
             "duration_s": duration_s,
+            "baseline_config": str(baseline_config) if baseline_config else "config",
+            "global_samples": {
+                "lem": _global_samples(with_lem),
+                "global": _global_samples(baseline),
+            },
         },
         notes=[
+            *(
+                [
+                    f"the global run's config is {baseline_config} without its LEM stage, not"
+                    " the LEM run's: the variants differ in more than the LEM stage"
+                ]
+                if baseline_config is not None
+                else []
+            ),
             "bar (issue 8): median cycles to the first right absolute pose with LEM seeding <="
             " 0.5 x the median with MCL started over the whole map, on the same seeds",
             "a run without a right absolute pose counts as its length (censored)",
@@ -418,6 +437,15 @@ def _pair(
     return row
 
 
+def _global_samples(loaded: Any) -> int | None:
+    """The first sample-based localizer's ``global_samples`` (MCL's), if any."""
+    for part in loaded.localizers:
+        count = getattr(part.options, "global_samples", None)
+        if count is not None:
+            return int(count)
+    return None
+
+
 def _seeded_parts(demo: Any, truth: str | None) -> dict[str, Any]:
     """The first seeding's region parts and whether they held the robot's subdivision.
 
@@ -446,6 +474,10 @@ def _rate(demo: Any) -> float:
 )
 @click.option("--duration", "duration_s", type=click.FloatRange(min=0.1),
               help="Simulated seconds per run (default: the scenario's).")  # fmt: skip
+@click.option("--baseline-config", type=click.Path(path_type=Path, dir_okay=False),
+              help="Robot config of the global run, its LEM stage removed (default: the LEM"
+                   " run's config; another one makes the variants differ in more than the LEM"
+                   " stage, and the result says so).")  # fmt: skip
 @format_option
 @click.pass_context
 def command(
@@ -455,6 +487,7 @@ def command(
     config: Path | None,
     scenario: Path | None,
     duration_s: float | None,
+    baseline_config: Path | None,
     fmt: str,
 ) -> None:
     """LEM seeding against MCL over the whole map, same seeds (exit 1 when the bar fails).
@@ -466,6 +499,7 @@ def command(
     Examples:
       smartloc bench lem-demo --seeds 20 --format json > lem_demo.json
       smartloc bench lem-demo --seeds 2 --duration 10
+      smartloc bench lem-demo --config lem.yaml --baseline-config mcl_best.yaml
     """
     err = err_console()
 
@@ -479,7 +513,15 @@ def command(
                 f" global {b['time_to_absolute']}{'+' if b['censored'] else ''} cycles"
             )
 
-    result = run_lem_demo_bench(seeds, first, config, scenario, duration_s, on_seed=progress)
+    result = run_lem_demo_bench(
+        seeds,
+        first,
+        config,
+        scenario,
+        duration_s,
+        on_seed=progress,
+        baseline_config=baseline_config,
+    )
     bar = result["results"]["bar"]
     if fmt == "json":
         emit_json(result)
@@ -505,6 +547,11 @@ def command(
             f" {bar['median_lem_right_from']}, before the run without LEM localized in"
             f" {bar['lem_right_before_global']}"
         )
+        if baseline_config is not None:
+            console.print(
+                f"the run without LEM used {baseline_config} (its LEM stage removed): the"
+                " variants differ in more than the LEM stage"
+            )
         console.print(f"{2 * bar['seeds']} runs in {result['results']['seconds']:.1f} s")
     if not bar["ok"]:
         ctx.exit(EXIT_CHECK_FAILED)

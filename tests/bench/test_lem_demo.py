@@ -205,3 +205,23 @@ def test_the_prebuilt_set_is_drawn_with_the_localizers_sonar_ring(tmp_path: Path
     mounts = lemset.options.view_mounts
     assert mounts is not None and [m.x_m for m in mounts] == [0.2, 0.0, -0.1, 0.0]
     assert lemset.options.view_headings == 2
+
+
+def test_a_baseline_config_is_the_global_run_and_said_so(tmp_path: Path) -> None:
+    office = bundled_config_path("office_floor")
+    data = yaml.safe_load(office.read_text())
+    mcl = next(p for p in data["localizers"] if p["plugin"] == "mcl")
+    mcl["options"]["global_samples"] = 1000
+    baseline = tmp_path / "mcl_1000.robot.yaml"
+    baseline.write_text(yaml.safe_dump(data, sort_keys=False))
+    args = ["bench", "lem-demo", "--seeds", "1", "--first", "2", "--duration", "0.5"]
+    result = CliRunner().invoke(
+        main, [*args, "--baseline-config", str(baseline), "--format", "json"]
+    )
+    assert result.exit_code in (0, 1), result.output
+    doc = json.loads(result.stdout)
+    assert doc["params"]["baseline_config"] == str(baseline)
+    assert any("differ in more than the LEM stage" in n for n in doc["notes"])
+    (pair,) = doc["results"]["pairs"]
+    assert pair["cycles"] == 5
+    assert doc["params"]["global_samples"] == {"lem": 8000, "global": 1000}
