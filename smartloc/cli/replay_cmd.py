@@ -36,6 +36,10 @@ def _parse_pose(ctx: click.Context, param: click.Parameter, value: str | None) -
     return pose
 
 
+#: Below this share of reference poses in the map's free space, the text output says so.
+_FREE_SHARE_WARNING = 0.9
+
+
 def _stats(name: str, stats: dict[str, float] | None, unit: str, digits: int) -> str:
     if stats is None:
         return f"{name}: no absolute pose with a reference"
@@ -180,6 +184,16 @@ def replay(
             console.print(
                 f"wrong absolute poses (> {s['wrong_threshold_m']:g} m): "
                 f"{s['wrong_absolute_poses']}"
+            )
+        free_share = s.get("reference_in_free_space")
+        if free_share is not None and free_share < _FREE_SHARE_WARNING:
+            console.print(
+                f"note: only {free_share:.0%} of the reference poses lie in the map's free space (a"
+                " reference in the map's frame puts nearly all there): are the map and"
+                " --reference in the same frame? (a map from `smartloc map build` starts at the"
+                " log's first odometry pose; its trajectory.tum is in the map's frame)",
+                markup=False,
+                highlight=False,
             )
         for kind, path in result.files.items():
             console.print(f"{kind}: {path}")

@@ -289,6 +289,30 @@ def _load_map(options: ReplayOptions, loaded: LoadedConfig, frames: Sequence[Fra
     )
 
 
+def reference_free_share(frames: Sequence[Frame], grid: Any) -> float | None:
+    """The share of the frames' reference positions that lie in free cells of the map.
+
+    A map and a reference trajectory in different frames (a map built by ``smartloc map
+    build``, which starts at the log's first odometry pose, with a SLAM reference) put most
+    reference poses in walls or unknown space, and every published pose then counts as wrong.
+
+    Args:
+        frames: The replayed frames; their ``truth`` is the reference pose.
+        grid: The run's map.
+
+    Returns:
+        The share in ``[0, 1]``, or ``None`` without reference poses or an occupancy grid.
+    """
+    truth = [f.truth for f in frames if f.truth is not None]
+    if not truth or not isinstance(grid, OccupancyGrid):
+        return None
+    rc = grid.world_to_cell(np.asarray(truth, dtype=np.float64)[:, :2])
+    inside = grid.contains_cell(rc)
+    free = np.zeros(len(rc), dtype=bool)
+    free[inside] = grid.free[rc[inside, 0], rc[inside, 1]]
+    return float(free.mean())
+
+
 def _map_origin(options: ReplayOptions, loaded: LoadedConfig) -> str:
     if options.map is not None:
         return str(options.map)
@@ -391,6 +415,9 @@ def replay(
         "log_format": log.format,
         "reference": None if options.reference is None else str(options.reference),
         "map": _map_origin(options, loaded),
+        "reference_in_free_space": reference_free_share(frames, grid)
+        if options.map is not None or loaded.config.map is not None
+        else None,
         "config": "built-in" if options.config is None else str(options.config),
         "start": mode,
         "initial_pose": None if initial is None else list(initial),
