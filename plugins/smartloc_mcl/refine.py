@@ -139,59 +139,127 @@ class Refinement:
 
 
 @njit(cache=True, nogil=True)
-def _plane_scores(
-    headings: npt.NDArray[np.float64],
-    lasers: npt.NDArray[np.float64],
+def _lattice_round(
+    best: npt.NDArray[np.float64],
+    start: npt.NDArray[np.float64],
+    step_xy: float,
+    step_th: float,
+    half: int,
+    radius_m: float,
+    max_turn: float,
+    offset: npt.NDArray[np.float64],
+    frame: npt.NDArray[np.float64],
+    free: npt.NDArray[np.uint8],
+    grad_u: npt.NDArray[np.float32],
+    grad_v: npt.NDArray[np.float32],
     z: npt.NDArray[np.float64],
     angles: npt.NDArray[np.float64],
-    hit_u: npt.NDArray[np.float64],
-    hit_v: npt.NDArray[np.float64],
-    nrm_u: npt.NDArray[np.float64],
-    nrm_v: npt.NDArray[np.float64],
+    zhat: npt.NDArray[np.float64],
+    max_cells: float,
     min_cos: float,
     tolerance: float,
 ) -> npt.NDArray[np.float64]:
-    """Agreement scores by plane prediction, ``(T, P)`` for T laser headings x P positions.
+    """One lattice round: the best candidate robot pose by plane-predicted agreement.
 
-    ``lasers[t, p]`` is the laser position (grid frame, cells) of candidate ``(t, p)``, whose
-    laser heading is ``headings[t]``; beam ``b`` is predicted to end on the plane through
-    ``(hit_u, hit_v)[b]`` with the unit normal ``(nrm_u, nrm_v)[b]`` (every beam given is
-    planar). The heading terms are computed once per heading, so the inner loop holds no
-    trigonometry.
+    ``frame`` is the grid's ``(origin x, origin y, origin theta, resolution)``; ``z`` and
+    ``zhat`` (the exact ranges at ``best``) are in cells. The wall plane of beam ``b`` goes
+    through its hit point at ``best`` with the unit normal of the smoothed distance transform
+    one cell in front of the wall; a candidate's range of that beam is the distance along it
+    to the plane. Candidates off the free cells, farther than ``radius_m`` or turned more
+    than ``max_turn`` from ``start`` are skipped.
+
+    Returns:
+        ``(x, y, theta, score, centre score)``; the pose is ``best`` when no candidate
+        scores above the centre.
     """
-    nt = headings.shape[0]
-    npos = lasers.shape[1]
+    ox, oy, oth, res = frame[0], frame[1], frame[2], frame[3]
+    co, so = math.cos(oth), math.sin(oth)
+    h, w = free.shape
     nb = z.shape[0]
-    out = np.zeros((nt, npos))
-    scale = 1.0 / (nb + 1.0)
-    inv = np.empty(nb)
+
+    def laser_grid(x: float, y: float, th: float) -> tuple[float, float, float]:
+        c, s = math.cos(th), math.sin(th)
+        lx = x + c * offset[0] - s * offset[1]
+        ly = y + s * offset[0] + c * offset[1]
+        dx, dy = lx - ox, ly - oy
+        return (co * dx + so * dy) / res, (-so * dx + co * dy) / res, th + offset[2] - oth
+
+    u0, v0, h0 = laser_grid(best[0], best[1], best[2])
     k0 = np.empty(nb)
-    use = np.empty(nb, dtype=np.bool_)
+    nu = np.empty(nb)
+    nv = np.empty(nb)
+    zp = np.empty(nb)
+    ap = np.empty(nb)
+    n = 0
     for b in range(nb):
-        k0[b] = nrm_u[b] * hit_u[b] + nrm_v[b] * hit_v[b]
-    for t in range(nt):
-        for b in range(nb):
-            a = headings[t] + angles[b]
-            den = nrm_u[b] * math.cos(a) + nrm_v[b] * math.sin(a)
-            use[b] = den < -min_cos
-            inv[b] = 1.0 / den if use[b] else 0.0
-        for p in range(npos):
-            u = lasers[t, p, 0]
-            v = lasers[t, p, 1]
-            count = 0.0
-            margin = 0.0
-            for b in range(nb):
-                if not use[b]:
+        if zhat[b] >= max_cells:
+            continue
+        a = h0 + angles[b]
+        c, s = math.cos(a), math.sin(a)
+        hu = u0 + zhat[b] * c
+        hv = v0 + zhat[b] * s
+        col = math.floor(hu - c)
+        row = math.floor(hv - s)
+        if row < 0 or row >= h or col < 0 or col >= w:
+            continue
+        gu = float(grad_u[row, col])
+        gv = float(grad_v[row, col])
+        norm = math.hypot(gu, gv)
+        if norm <= 1e-3:
+            continue
+        nu[n] = gu / norm
+        nv[n] = gv / norm
+        k0[n] = nu[n] * hu + nv[n] * hv
+        zp[n] = z[b]
+        ap[n] = angles[b]
+        n += 1
+    scale = 1.0 / (n + 1.0)
+    inv = np.empty(n)
+    out = np.empty(5)
+    out[0], out[1], out[2] = best[0], best[1], best[2]
+    best_score = -1.0
+    centre = -1.0
+    for t in range(-half, half + 1):
+        th = best[2] + t * step_th
+        if abs(th - start[2]) > max_turn:
+            continue
+        ht = th + offset[2] - oth
+        for b in range(n):
+            den = nu[b] * math.cos(ht + ap[b]) + nv[b] * math.sin(ht + ap[b])
+            inv[b] = 1.0 / den if den < -min_cos else 0.0
+        for i in range(-half, half + 1):
+            x = best[0] + i * step_xy
+            for j in range(-half, half + 1):
+                y = best[1] + j * step_xy
+                if math.hypot(x - start[0], y - start[1]) > radius_m:
                     continue
-                zh = (k0[b] - nrm_u[b] * u - nrm_v[b] * v) * inv[b]
-                if zh <= 0.0:
+                dx, dy = x - ox, y - oy
+                col = math.floor((co * dx + so * dy) / res)
+                row = math.floor((-so * dx + co * dy) / res)
+                if row < 0 or row >= h or col < 0 or col >= w or free[row, col] == 0:
                     continue
-                r = abs(z[b] - zh)
-                lim = tolerance * zh
-                if r < lim:
-                    count += 1.0
-                    margin += 1.0 - r / lim
-            out[t, p] = count + margin * scale
+                u, v, _ = laser_grid(x, y, th)
+                count = 0.0
+                margin = 0.0
+                for b in range(n):
+                    if inv[b] == 0.0:
+                        continue
+                    zh = (k0[b] - nu[b] * u - nv[b] * v) * inv[b]
+                    if zh <= 0.0:
+                        continue
+                    r = abs(zp[b] - zh)
+                    lim = tolerance * zh
+                    if r < lim:
+                        count += 1.0
+                        margin += 1.0 - r / lim
+                score = count + margin * scale
+                if t == 0 and i == 0 and j == 0:
+                    centre = score
+                if score > best_score:
+                    best_score = score
+                    out[0], out[1], out[2] = x, y, th
+    out[3] = best_score
+    out[4] = centre
     return out
 
 
@@ -219,13 +287,6 @@ def agreement_scores(
     agree = (r < lim) & (zh > 0)
     margin = np.where(agree, 1.0 - r / np.where(lim > 0, lim, 1.0), 0.0)
     return np.asarray(agree.sum(axis=1) + margin.sum(axis=1) / (zz.size + 1.0), dtype=np.float64)
-
-
-def _offsets(half: int) -> tuple[FloatArray, FloatArray]:
-    """Lattice offsets in steps: ``(P, 2)`` positions (P = (2 half + 1)²) and the headings."""
-    r = np.arange(-half, half + 1, dtype=np.float64)
-    gx, gy = np.meshgrid(r, r, indexing="ij")
-    return np.stack([gx.ravel(), gy.ravel()], axis=1), r
 
 
 class AgreementRefiner:
@@ -258,46 +319,11 @@ class AgreementRefiner:
         gv, gu = np.gradient(dist)  # rows are v, columns are u
         self._grad_u = np.ascontiguousarray(gu, dtype=np.float32)
         self._grad_v = np.ascontiguousarray(gv, dtype=np.float32)
-        self._free = np.asarray(grid.free, dtype=bool)
-        half = options.grid // 2
-        self._half = half
-        self._xy_steps, self._th_steps = _offsets(half)
-        self._centre = (half, len(self._xy_steps) // 2)
+        self._free = np.ascontiguousarray(grid.free, dtype=np.uint8)
+        self._half = options.grid // 2
         self._min_cos = math.cos(math.radians(options.max_incidence_deg))
-
-    def _is_free(self, xy: FloatArray) -> npt.NDArray[np.bool_]:
-        rc = self.grid.world_to_cell(xy)
-        inside = self.grid.contains_cell(rc)
-        out = np.zeros(len(xy), dtype=bool)
-        out[inside] = self._free[rc[inside, 0], rc[inside, 1]]
-        return out
-
-    def _planes(
-        self,
-        laser_grid: FloatArray,
-        zhat_cells: FloatArray,
-        angles: FloatArray,
-        hit: npt.NDArray[np.bool_],
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, npt.NDArray[np.bool_]]:
-        """Hit points and unit wall normals (grid frame, cells) of the beams that hit."""
-        a = laser_grid[2] + angles
-        c, s = np.cos(a), np.sin(a)
-        hu = laser_grid[0] + zhat_cells * c
-        hv = laser_grid[1] + zhat_cells * s
-        # The normal one cell in front of the wall, on the free side the beam came through.
-        col = np.floor(hu - c).astype(np.int64)
-        row = np.floor(hv - s).astype(np.int64)
-        h, w = self._grad_u.shape
-        ok = hit & (row >= 0) & (row < h) & (col >= 0) & (col < w)
-        nu = np.zeros_like(hu)
-        nv = np.zeros_like(hv)
-        nu[ok] = self._grad_u[row[ok], col[ok]]
-        nv[ok] = self._grad_v[row[ok], col[ok]]
-        norm = np.hypot(nu, nv)
-        ok &= norm > 1e-3
-        nu = np.where(ok, nu / np.where(norm > 0, norm, 1.0), 0.0)
-        nv = np.where(ok, nv / np.where(norm > 0, norm, 1.0), 0.0)
-        return hu, hv, nu, nv, ok
+        o = grid.origin
+        self._frame = np.array([o.x, o.y, o.theta, grid.resolution], dtype=np.float64)
 
     def refine(
         self,
@@ -353,39 +379,30 @@ class AgreementRefiner:
         step_xy = o.radius_m / self._half
         step_th = math.radians(o.radius_deg) / self._half
         max_turn = math.radians(o.radius_deg) + 1e-12
-        origin_th = self.grid.origin.theta
         moves = 0
         for _ in range(o.rounds):
-            xy = best[None, :2] + self._xy_steps * step_xy  # (P, 2) robot positions
-            th = best[2] + self._th_steps * step_th  # (T,) robot headings
-            allowed_xy = np.hypot(*(xy - start[None, :2]).T) <= o.radius_m + 1e-12
-            allowed_xy &= self._is_free(xy)
-            allowed_th = np.abs(th - start[2]) <= max_turn
-            c, s = np.cos(th), np.sin(th)
-            lx = xy[None, :, 0] + (c * offset[0] - s * offset[1])[:, None]  # (T, P)
-            ly = xy[None, :, 1] + (s * offset[0] + c * offset[1])[:, None]
-            lasers = self.grid.world_to_grid(np.stack([lx, ly], axis=-1))
-            headings = th + offset[2] - origin_th
-            t0, p0 = self._centre
-            centre = np.array([lasers[t0, p0, 0], lasers[t0, p0, 1], headings[t0]])
-            hu, hv, nu, nv, planar = self._planes(centre, best_zhat / res, a, best_zhat < max_range)
-            predicted = _plane_scores(
-                np.ascontiguousarray(headings),
-                np.ascontiguousarray(lasers),
-                np.ascontiguousarray(z_cells[planar]),
-                np.ascontiguousarray(a[planar]),
-                hu[planar],
-                hv[planar],
-                nu[planar],
-                nv[planar],
+            found = _lattice_round(
+                best,
+                start,
+                step_xy,
+                step_th,
+                self._half,
+                o.radius_m + 1e-12,
+                max_turn,
+                offset,
+                self._frame,
+                self._free,
+                self._grad_u,
+                self._grad_v,
+                z_cells,
+                a,
+                best_zhat / res,
+                max_range / res,
                 self._min_cos,
                 tolerance,
             )
-            predicted[~allowed_th, :] = -1.0
-            predicted[:, ~allowed_xy] = -1.0
-            t, p = np.unravel_index(int(np.argmax(predicted)), predicted.shape)
-            if predicted[t, p] > predicted[t0, p0]:
-                candidate = np.array([xy[p, 0], xy[p, 1], th[t]])
+            if found[3] > found[4]:
+                candidate = found[:3].copy()
                 score, zhat = exact(candidate)
                 if score > best_score:
                     best, best_score, best_zhat = candidate, score, zhat

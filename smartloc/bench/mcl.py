@@ -55,6 +55,7 @@ def run_mcl_bench(
     seed: int,
     raycast_method: str = "edt",
     theta_bins: int | None = None,
+    refine: str = "off",
 ) -> dict[str, Any]:
     """Time full updates for every (particles, beams) size and sensor model.
 
@@ -65,6 +66,8 @@ def run_mcl_bench(
         seed: Seed of the filter's generator.
         raycast_method: Ray caster of the RISF models (``edt`` or ``lut``).
         theta_bins: Lookup-table headings per turn (``lut`` only; None: the budget's most).
+        refine: Estimate refinement of every update (``off`` or ``agreement``, the
+            ``refine: method:`` option; timed inside the update).
 
     Returns:
         The results: one row per case with the per-update statistics in milliseconds.
@@ -88,6 +91,7 @@ def run_mcl_bench(
                 raycast_method="edt" if model == "likelihood_field" else raycast_method,
                 raycast_theta_bins=theta_bins,
                 raycast_lut_max_range=30.0 if raycast_method == "lut" else None,
+                refine={"method": refine},
             )
             t_build = time.perf_counter()
             mcl = MonteCarloLocalizer(
@@ -111,6 +115,7 @@ def run_mcl_bench(
             rows.append(
                 {
                     "sensor_model": model,
+                    "refine": refine,
                     "raycast_method": options.raycast_method,
                     "setup_s": round(build_s, 3),
                     "particles": n,
@@ -154,6 +159,13 @@ def run_mcl_bench(
 )
 @click.option("--theta-bins", type=click.IntRange(min=8, max=8192), help="lut headings/turn.")
 @click.option("--scans", type=click.IntRange(min=5), default=60, show_default=True)
+@click.option(
+    "--refine",
+    type=click.Choice(["off", "agreement"]),
+    default="off",
+    show_default=True,
+    help="Estimate refinement in every update (the mcl refine: method: option).",
+)
 @seed_option()
 @format_option
 def command(
@@ -162,6 +174,7 @@ def command(
     raycast_method: str,
     theta_bins: int | None,
     scans: int,
+    refine: str,
     seed: int,
     fmt: str,
 ) -> None:
@@ -174,6 +187,7 @@ def command(
       smartloc bench mcl --format json > mcl.json
       smartloc bench mcl --size 5000x90 --model likelihood_field
       smartloc bench mcl --model risf --raycast-method lut --theta-bins 180
+      smartloc bench mcl --model likelihood_field --refine agreement
     """
     parsed: list[tuple[int, int]] = []
     for s in sizes:
@@ -193,6 +207,7 @@ def command(
         seed=seed,
         raycast_method=raycast_method,
         theta_bins=theta_bins,
+        refine=refine,
     )
     envelope = result_envelope(
         "mcl",
@@ -203,6 +218,7 @@ def command(
             "raycast_method": raycast_method,
             "theta_bins": theta_bins,
             "scans": scans,
+            "refine": refine,
             "seed": seed,
         },
         notes=[

@@ -53,4 +53,4 @@ def test_accuracy_global_case_counts_localized_starts() -> None:
     assert g["localized_within_60_scans"] == sum(r["localized"] for r in g["runs"])
     assert g["wrong_absolute_poses_total"] == 0
     assert out["bars_passed"] is g["passed"]
-    assert set(MODELS) == {"plain", "likelihood_field", "risf", "risf_asf"}
+    assert set(MODELS) == {"plain", "likelihood_field", "agreement", "risf", "risf_asf"}
