@@ -5,7 +5,8 @@
 # update skipped) is left only by NotObstacles, which the monitors judge at the
 # odometry-predicted pose; after a kidnapping or drift inside a crowd that pose is wrong, the
 # corrupted share stays high, Obstacles is raised every cycle and the filter never sees a scan
-# again. Here a monitor raises UpdateTimeout when the update has been skipped for too long:
+# again. Here a monitor raises UpdateTimeout when the update has been skipped for too long
+# (docs/examples/update-timeout/update_timeout_monitor.py is one; no built-in monitor is):
 # t14 suspends the crowd rule (P9 -> P13), t15 runs the update again (P12 -> P11) and
 # Obstacles is ignored until LocSucc (t16) or NotObstacles (t17) ends the suspension.
 #   smartloc verify docs/examples/update_timeout_net.yaml
