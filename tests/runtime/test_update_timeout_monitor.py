@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import importlib
 import math
+import re
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 from types import ModuleType
@@ -110,3 +113,20 @@ def test_the_shipped_net_config_runs_from_the_cli_and_the_other_names_the_missin
     res = CliRunner().invoke(main, ["run", str(FOLDER / "with_timeout.robot.yaml")])
     assert res.exit_code == 2
     assert "no plugin provides a monitor named 'update_timeout'" in res.stderr
+
+
+def test_the_doc_shows_what_run_stuck_prints() -> None:
+    doc = (REPO / "docs" / "verification.md").read_text(encoding="utf-8")
+    (shown,) = re.findall(
+        r"```console\npython docs/examples/update-timeout/run_stuck.py\n(.*?)```", doc, re.S
+    )
+    done = subprocess.run(
+        [sys.executable, str(FOLDER / "run_stuck.py")],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == shown
