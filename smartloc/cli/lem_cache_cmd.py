@@ -76,12 +76,11 @@ def _entry_json(entry: CacheEntry, now: float) -> dict[str, Any]:
     }
 
 
-def _other_files(folder: Path) -> int:
-    from smartloc_lem.cache import list_cache
-
+def _other_files(folder: Path, entries: tuple[CacheEntry, ...]) -> int:
+    """How many files in ``folder`` are not the cache's."""
     if not folder.is_dir():
         return 0
-    ours = {e.path.name for e in list_cache(folder)}
+    ours = {e.path.name for e in entries}
     return sum(1 for f in folder.iterdir() if f.name not in ours)
 
 
@@ -143,7 +142,7 @@ def list_cmd(folder: Path | None, fmt: str) -> None:
     entries = list_cache(where)
     now = time.time()
     total = sum(e.size_bytes for e in entries)
-    others = _other_files(where)
+    others = _other_files(where, entries)
     if fmt == "json":
         emit_json(
             {
