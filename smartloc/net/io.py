@@ -59,7 +59,7 @@ def load_net(path: str | Path, *, closure_checks: bool = True) -> Net:
         inside = [p.relative_to(path).as_posix() for p in found]
         example = f" (here: {', '.join(inside[:3])}{', ...' if len(inside) > 3 else ''})"
         raise NetFileError.single(
-            "is a folder, not a net file",
+            "is not a file: it is a folder",
             file=str(path),
             hint="give one net file"
             + (example if inside else "")

@@ -20,7 +20,7 @@ def test_a_folder_is_not_a_net_file_and_the_hint_names_nets_inside(tmp_path: Pat
     with pytest.raises(NetFileError) as info:
         load_net(tmp_path)
     (diag,) = info.value.diagnostics
-    assert diag.message == "is a folder, not a net file"
+    assert diag.message == "is not a file: it is a folder"
     assert diag.file == str(tmp_path)
     assert diag.hint is not None
     # the .pnml first: a .xml may be any XML file (the MCC's verdicts)
@@ -38,6 +38,6 @@ def test_an_empty_folder_gets_the_hint_without_examples(tmp_path: Path) -> None:
 def test_analyze_on_a_folder_exits_2_with_the_message() -> None:
     result = CliRunner().invoke(main, ["analyze", str(REPO / "nets")])
     assert result.exit_code == 2
-    assert "is a folder, not a net file" in result.output
+    assert "is not a file: it is a folder" in result.output
     assert "unknown net file type" not in result.output
     assert "Traceback" not in result.output
