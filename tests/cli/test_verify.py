@@ -153,7 +153,8 @@ def test_pre_commit_hook_definition() -> None:
     import yaml
 
     (hook,) = yaml.safe_load((REPO / ".pre-commit-hooks.yaml").read_text(encoding="utf-8"))
-    assert hook["id"] == "smartloc-verify" and hook["entry"] == "smartloc verify"
+    assert hook["id"] == "smartloc-verify"
+    assert hook["entry"] == "smartloc verify --require-properties"
     files = re.compile(hook["files"])
     assert files.search("nets/smart_localization.yaml")
     assert files.search("robot/nets/custom.pnml")
