@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -263,6 +264,32 @@ def _scalar(value: Any) -> str:
     return text.rstrip("\n")[1:-1]
 
 
+#: Descriptions longer than this are folded over lines of at most this width (YAML ``>-``).
+_FOLD_WIDTH = 96
+
+
+def _description_lines(text: str) -> list[str]:
+    """``description:`` on one line, or folded (``>-``) when long and it reads back exactly.
+
+    A folded block joins its lines with single spaces, so it is used only when that gives the
+    text back (no line breaks, double spaces or surrounding blanks); else one quoted line.
+    """
+    single = f"description: {_scalar(text)}"
+    if len(single) <= _FOLD_WIDTH:
+        return [single]
+    body = textwrap.wrap(
+        text, width=_FOLD_WIDTH - 2, break_long_words=False, break_on_hyphens=False
+    )
+    block = ["description: >-", *(f"  {line}" for line in body)]
+    try:
+        back = yaml.safe_load("\n".join(block))
+    except yaml.YAMLError:  # pragma: no cover - a wrapped plain text always parses
+        return [single]
+    if not isinstance(back, dict) or back.get("description") != text:
+        return [single]
+    return block
+
+
 def flow_text(value: Any) -> str:
     """A value as YAML on one line, collections in flow style (``{motion: random}``)."""
     if isinstance(value, Mapping):
@@ -298,7 +325,7 @@ def dump_net_yaml(net: Net, *, schema: str | None = SCHEMA_URL) -> str:
     if net.name:
         lines.append(f"name: {_scalar(net.name)}")
     if net.description:
-        lines.append(f"description: {_scalar(net.description)}")
+        lines.extend(_description_lines(net.description))
     lines.append("places:" if net.places else "places: []")
     for p in net.places:
         fields = [("id", _scalar(p.id))]
