@@ -219,15 +219,30 @@ def _subdoc(doc: LocatedYaml, prefix: KeyPath) -> LocatedYaml:
     )
 
 
+def _strict(model: type[BaseModel]) -> type[BaseModel]:
+    """``model``, or a subclass refusing unknown keys when it would silently ignore them.
+
+    Pydantic's default (``extra="ignore"``) drops a misspelt option without a word; a
+    third-party options model that forgot ``extra="forbid"`` would turn a config typo into a
+    default value. Only ``extra="allow"`` keeps unknown keys on purpose.
+    """
+    if model.model_config.get("extra") in ("forbid", "allow"):
+        return model
+    config = ConfigDict(**{**model.model_config, "extra": "forbid"})
+    return type(model.__name__, (model,), {"model_config": config})
+
+
 def _options_diagnostics(
     doc: LocatedYaml, prefix: KeyPath, model: type[BaseModel], values: dict[str, Any]
 ) -> tuple[BaseModel | None, list[Diagnostic]]:
+    checked = _strict(model)
     try:
+        checked.model_validate(values)
         return model.model_validate(values), []
     except ValidationError as exc:
         sub = _subdoc(doc, prefix)
         out = []
-        for d in _validation_diagnostics(exc, sub, model):
+        for d in _validation_diagnostics(exc, sub, checked):
             out.append(replace(d, path=prefix + d.path))
         return None, out
 
