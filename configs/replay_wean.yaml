@@ -28,6 +28,9 @@ localizers:
       raycast_method: edt
       global_tempering: 0.05
       refine_steps: [0.05, 1.0]
+      # refine: {method: agreement} (the estimate refinement by beam agreement) is left off:
+      # on the robotdata2 map it published more wrong absolute poses in 3 of 4 seeds, on
+      # same-day maps it raised the share of scans at 80 % by 7-35 points (docs/mcl.md).
   - plugin: dead_reckoning
 pose_sources: {localizer: mcl, odometry: dead_reckoning}
 monitors:
