@@ -30,6 +30,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from smartloc.hookspecs import CycleView, MonitorOutput, MonitorSpec, SetupContext, hookimpl
 from smartloc.io.records import LaserScan
 from smartloc.se2 import Pose2D, compose
+from smartloc_smart_monitors.update_timeout import update_timeout_spec
 
 __all__ = [
     "SmartMonitorOptions",
@@ -228,7 +229,7 @@ def _create(options: SmartMonitorOptions, context: SetupContext) -> SmartMonitor
 
 @hookimpl
 def smartloc_monitors() -> list[MonitorSpec[Any]]:
-    """The ``smart_monitors`` monitor."""
+    """The ``smart_monitors`` and ``update_timeout`` monitors."""
     return [
         MonitorSpec(
             name="smart_monitors",
@@ -236,5 +237,6 @@ def smartloc_monitors() -> list[MonitorSpec[Any]]:
             create=_create,
             events=("LocSucc", "NotLocSucc", "Obstacles", "NotObstacles"),
             description="v(s), reliability, corruption -> LocSucc/NotLocSucc/Obstacles/...",
-        )
+        ),
+        update_timeout_spec(),
     ]

@@ -1,16 +1,13 @@
-"""Run the stuck update on the shipped net and on the example net with ``update_timeout``.
+"""Run the stuck update on the shipped net and on the timeout net with ``update_timeout``.
 
     python docs/examples/update-timeout/run_stuck.py
 
 Prints one letter a cycle for each config: ``u`` when the localizers were updated with the
-scan, ``-`` when the update was skipped (docs/verification.md, "Example: a timeout out of a
-skipped update"). The ``update_timeout`` monitor of this folder is registered from Python
-(it is not installed with smartloc).
+scan, ``-`` when the update was skipped (docs/verification.md, "The update timeout").
 """
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from smartloc.registry import build_registry
@@ -21,12 +18,7 @@ HERE = Path(__file__).resolve().parent
 
 def updates(config: Path) -> str:
     """One letter a cycle of the run of ``config``: ``u`` updated, ``-`` update skipped."""
-    sys.path.insert(0, str(HERE))
-    try:
-        import update_timeout_monitor
-    finally:
-        sys.path.remove(str(HERE))
-    registry = build_registry(extra=[("update_timeout", update_timeout_monitor)])
+    registry = build_registry()
     loaded = load_config(config, registry)
     runtime = Runtime(loaded, registry)
     records = runtime.run(open_source(loaded, runtime), keep_records=True).records
@@ -34,10 +26,10 @@ def updates(config: Path) -> str:
 
 
 def main() -> None:
-    """Print the two runs side by side."""
+    """Print the two runs one above the other."""
     for config, what in (
-        ("shipped_net.robot.yaml", "shipped net"),
-        ("with_timeout.robot.yaml", "example net + update_timeout (after_s: 5)"),
+        ("shipped_net.robot.yaml", "smart_localization"),
+        ("with_timeout.robot.yaml", "smart_localization_timeout + update_timeout (after_s: 5)"),
     ):
         print(f"{updates(HERE / config)}  {what}")
 

@@ -1,7 +1,7 @@
-# The stuck update of docs/verification.md ("Example: a timeout out of a skipped update") on
-# the shipped net: the scripted figures keep NotLocSucc + Obstacles coming from cycle 2 on, P12
-# is left only by NotObstacles, so the update stays skipped to the end of the run
-# (with_timeout.robot.yaml: the example net and the update_timeout monitor run it again).
+# The stuck update of docs/verification.md ("The update timeout") on the shipped net
+# smart_localization: the scripted figures keep NotLocSucc + Obstacles coming from cycle 2 on,
+# P12 is left only by NotObstacles, so the update stays skipped to the end of the run
+# (with_timeout.robot.yaml: the timeout net and the update_timeout monitor run it again).
 #   smartloc run docs/examples/update-timeout/shipped_net.robot.yaml
 format: 1
 name: stuck_update_shipped_net

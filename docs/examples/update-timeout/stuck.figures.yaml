@@ -1,8 +1,8 @@
-# Figures of a robot whose update gets stuck (docs/verification.md, "Example: a timeout out of
-# a skipped update"). Cycles 0 and 1: localized, nobody around. From cycle 2 on (the last row
-# repeats): the robot has been moved, so at the odometry pose most beams disagree with the
-# map (corruption 0.7) and the match fails (reliability 0.2): NotLocSucc and Obstacles every
-# cycle, the crowd judged at a wrong pose.
+# Figures of a robot whose update gets stuck (docs/verification.md, "The update timeout").
+# Cycles 0 and 1: localized, nobody around. From cycle 2 on (the last row repeats): the robot
+# has been moved, so at the odometry pose most beams disagree with the map (corruption 0.7)
+# and the match fails (reliability 0.2): NotLocSucc and Obstacles every cycle, the crowd
+# judged at a wrong pose.
 format: 1
 description: A stuck crowd judgement after a kidnapping
 cycles:

@@ -1,12 +1,12 @@
-# The stuck update of docs/verification.md ("Example: a timeout out of a skipped update"):
-# scripted figures keep NotLocSucc + Obstacles coming from cycle 2 on. With the example net
-# docs/examples/update_timeout_net.yaml and the update_timeout monitor of this folder, the
-# update runs again after 5 s of frame time (shipped_net.robot.yaml: the shipped net keeps it
-# skipped to the end). The update_timeout monitor is not installed with smartloc: run this
-# config from Python with build_registry(extra=[("update_timeout", update_timeout_monitor)]).
+# The stuck update of docs/verification.md ("The update timeout"): scripted figures keep
+# NotLocSucc + Obstacles coming from cycle 2 on. With the shipped timeout net
+# nets/smart_localization_timeout.yaml and the built-in update_timeout monitor the update runs
+# again after 5 s of frame time (shipped_net.robot.yaml: smart_localization keeps it skipped to
+# the end of the run).
+#   smartloc run docs/examples/update-timeout/with_timeout.robot.yaml
 format: 1
 name: stuck_update_with_timeout
-net: ../update_timeout_net.yaml
+net: smart_localization_timeout
 source:
   plugin: recorded
   options: {path: stuck.frames.jsonl}

@@ -1,22 +1,24 @@
-# yaml-language-server: $schema=../net.schema.json
-# An example, not a shipped net (the demo and the configs use nets/smart_localization.yaml):
-# nets/smart_localization.yaml with a way out of a skipped update (docs/verification.md,
-# "Example: a timeout out of a skipped update"). In the shipped net P12 ("Please move back.",
-# update skipped) is left only by NotObstacles, which the monitors judge at the
+# yaml-language-server: $schema=../docs/net.schema.json
+# nets/smart_localization.yaml with a way out of a skipped update (docs/verification.md, "The
+# update timeout: nets/smart_localization_timeout.yaml"). In smart_localization P12 ("Please
+# move back.", update skipped) is left only by NotObstacles, which the monitors judge at the
 # odometry-predicted pose; after a kidnapping or drift inside a crowd that pose is wrong, the
 # corrupted share stays high, Obstacles is raised every cycle and the filter never sees a scan
-# again. Here a monitor raises UpdateTimeout when the update has been skipped for too long
-# (docs/examples/update-timeout/update_timeout_monitor.py is one; no built-in monitor is):
-# t14 suspends the crowd rule (P9 -> P13), t15 runs the update again (P12 -> P11) and
-# Obstacles is ignored until LocSucc (t16) or NotObstacles (t17) ends the suspension.
-#   smartloc verify docs/examples/update_timeout_net.yaml
+# again. Here the built-in update_timeout monitor raises UpdateTimeout once the update has been
+# skipped for after_s seconds: t14 suspends the crowd rule (P9 -> P13), t15 runs the update
+# again (P12 -> P11) and Obstacles is ignored until LocSucc (t16) or NotObstacles (t17) ends
+# the suspension. A robot config switches it on with
+#   net: smart_localization_timeout
+#   monitors: [{plugin: smart_monitors}, {plugin: update_timeout, options: {after_s: 10.0}}]
+#   smartloc verify nets/smart_localization_timeout.yaml
 format: 1
-name: smart_localization_update_timeout
+name: smart_localization_timeout
 description: >-
   nets/smart_localization.yaml (seed 001, variant B of ALGORITHMS.md II.7) plus a timeout out
-  of a skipped update: UpdateTimeout (raised by a monitor when the update has been skipped for
-  too long) moves the crowd state from P9 (crowded) to P13 (crowd rule suspended), t15 then
-  runs the update again, and LocSucc or NotObstacles ends the suspension (P13 -> P10).
+  of a skipped update: UpdateTimeout (raised by the update_timeout monitor once the update has
+  been skipped for after_s seconds) moves the crowd state from P9 (crowded) to P13 (crowd rule
+  suspended), t15 then runs the update again, and LocSucc or NotObstacles ends the suspension
+  (P13 -> P10).
 
 places:
   - {id: P1, label: "State: Local Success"}
@@ -131,9 +133,9 @@ actions:
   P11: {update: normal}
   P12: {say: "Please move back.", update: skip}
 
-# Checked by `smartloc verify docs/examples/update_timeout_net.yaml` (docs/verification.md). The
-# behaviour graph's states are the stable markings; its edges are runtime cycles, one per event
-# by default. Place names stand for "marked" (P12 means P12 >= 1).
+# Checked by `smartloc verify nets/smart_localization_timeout.yaml` (docs/verification.md).
+# The behaviour graph's states are the stable markings; its edges are runtime cycles, one per
+# event by default. Place names stand for "marked" (P12 means P12 >= 1).
 properties:
   - name: safe
     formula: safe
