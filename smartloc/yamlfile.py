@@ -590,9 +590,21 @@ def _data_path(data: Any, loc: Sequence[str | int], error_type: str) -> tuple[Ke
         elif error_type == "missing" and i == len(loc) - 1 and isinstance(cursor, Mapping):
             path.append(part)
         else:
+            # a union member, a tag, a validator: not a key; the next part may be one of the
+            # same mapping again (walls[1] -> the 'circle' member -> radius)
             dropped = True
-            cursor = None
     return tuple(path), dropped
+
+
+def _at_discriminator(data: Any, path: KeyPath, err: ErrorDetails) -> KeyPath:
+    """The path of the tag key (``kind``) of a tagged union's item, when the item has it."""
+    key = str((err.get("ctx") or {}).get("discriminator", "")).strip("'\"")
+    cursor: Any = data
+    for part in path:
+        found, cursor = _child(cursor, part)
+        if not found:
+            return path
+    return (*path, key) if isinstance(cursor, Mapping) and key in cursor else path
 
 
 def _plain_message(
@@ -641,6 +653,15 @@ def _plain_message(
         return f"required key {key!r} is missing", hint, False
     if kind in _TYPE_WORDS:
         return f"expected {_TYPE_WORDS[kind]}, got {got}", _TYPE_HINTS.get(kind, ""), False
+    if kind == "union_tag_invalid":
+        tags = re.findall(r"'([^']*)'", str(ctx.get("expected_tags", "")))
+        tag = ctx.get("tag")
+        close = difflib.get_close_matches(str(tag), tags, n=1, cutoff=0.6)
+        return (
+            f"expected one of {', '.join(repr(t) for t in tags) or 'the known kinds'}, got {tag!r}",
+            f"did you mean {close[0]!r}?" if close else "",
+            False,
+        )
     if kind in ("literal_error", "enum"):
         expected = str(ctx.get("expected", "one of the allowed values"))
         hint = ""
@@ -726,6 +747,8 @@ def validation_diagnostics(
         if isinstance(suffix, tuple | list):
             loc.extend(suffix)
         path, dropped = _data_path(doc.data, loc, err["type"])
+        if err["type"] == "union_tag_invalid":
+            path = _at_discriminator(doc.data, path, err)
         message, hint, at_key = _plain_message(err, model_cls, path)
         grouped.setdefault(path, []).append((message, hint, at_key, dropped))
     out: list[Diagnostic] = []
