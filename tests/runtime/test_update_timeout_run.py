@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import yaml
 from click.testing import CliRunner
 
 from smartloc.cli import main
@@ -77,6 +78,26 @@ def test_the_timeout_monitor_on_the_shipped_net_is_a_warning(tmp_path: Path) -> 
         "monitor update_timeout: events UpdateTimeout label no transition of net"
         " smart_localization; they are recorded but change nothing",
     )
+
+
+def test_the_hall_config_is_the_demo_config_with_the_timeout() -> None:
+    """docs/examples/update-timeout/hall_timeout.robot.yaml (measured in docs/verification.md)
+    differs from the demo's robot config only by the net, the monitor and its name."""
+    demo = yaml.safe_load(
+        (REPO / "smartloc" / "demo" / "exhibition_hall.robot.yaml").read_text(encoding="utf-8")
+    )
+    hall = yaml.safe_load((FOLDER / "hall_timeout.robot.yaml").read_text(encoding="utf-8"))
+    assert hall["net"] == "smart_localization_timeout"
+    assert hall["monitors"] == [
+        *demo["monitors"],
+        {"plugin": "update_timeout", "options": {"after_s": 10.0}},
+    ]
+    same = {k: v for k, v in hall.items() if k not in ("name", "description", "net", "monitors")}
+    assert same == {
+        k: v for k, v in demo.items() if k not in ("name", "description", "net", "monitors")
+    }
+    loaded = load_config(FOLDER / "hall_timeout.robot.yaml", build_registry())
+    assert loaded.warnings == ()
 
 
 def test_the_doc_shows_what_run_stuck_prints() -> None:
