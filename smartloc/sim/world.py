@@ -25,10 +25,12 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from smartloc.errors import ConfigError, Diagnostic
 from smartloc.filekinds import other_kind
+from smartloc.maps.grid import OccupancyGrid
 from smartloc.sim.geometry import (
     Shapes,
     clearance,
     is_convex,
+    point_in_polygon,
     polygon_area,
     polygon_centroid,
     segments_from_polyline,
@@ -398,17 +400,66 @@ def inside_building(world: SimWorld) -> Callable[[float, float], bool]:
     Returns:
         ``inside(x, y)``: True where the raster cell of ``(x, y)`` is free.
     """
+    return _inside_grid(_check_raster(world))
+
+
+def _check_raster(world: SimWorld) -> OccupancyGrid:
+    """The world rasterised for the checks (cells of the world's resolution, >= 0.1 m)."""
     from smartloc.sim.rasterize import rasterize_world
 
-    grid = rasterize_world(world, max(world.model.grid_resolution_m, 0.1))
+    return rasterize_world(world, max(world.model.grid_resolution_m, 0.1))
+
+
+def _inside_grid(grid: OccupancyGrid) -> Callable[[float, float], bool]:
+    free = grid.free
 
     def inside(x: float, y: float) -> bool:
         rc = grid.world_to_cell([x, y])
         if not bool(grid.contains_cell(rc)):
             return False
-        return bool(grid.free[int(rc[0]), int(rc[1])])
+        return bool(free[int(rc[0]), int(rc[1])])
 
     return inside
+
+
+#: free_space may differ from the raster by this much before the check reports it, m².
+_FREE_SPACE_SLACK_M2 = 0.25
+
+
+def _free_space_diagnostics(poly: FloatArray, grid: OccupancyGrid) -> list[Diagnostic]:
+    """free_space reaching beyond the walls, or leaving free space out (no subdivision there)."""
+    rows, cols = np.indices(grid.values.shape)
+    rc = np.stack([rows.ravel(), cols.ravel()], axis=-1)
+    centres = grid.cell_to_world(rc)
+    inside = point_in_polygon(centres, poly)
+    cell = grid.resolution**2
+    outside_walls = inside & grid.unknown.ravel()
+    uncovered = ~inside & grid.free.ravel()
+    out: list[Diagnostic] = []
+    for mask, what, hint in (
+        (
+            outside_walls,
+            "reaches beyond the walls",
+            "trace free_space along the outline of the walls (the same corners as the outer"
+            " polyline, e.g. with a YAML anchor as in docs/simulator.md)",
+        ),
+        (
+            uncovered,
+            "leaves free space out: no subdivision covers it, so LEM cannot locate the robot there",
+            "trace free_space along the outline of the walls, every room included",
+        ),
+    ):
+        area = float(mask.sum()) * cell
+        if area > _FREE_SPACE_SLACK_M2:
+            x, y = centres[int(np.flatnonzero(mask)[0])]
+            out.append(
+                Diagnostic(
+                    f"free_space {what} ({area:.1f} m², e.g. near ({x:.1f}, {y:.1f}))",
+                    path=("subdivisions", "free_space"),
+                    hint=hint,
+                )
+            )
+    return out
 
 
 def world_checks(model: World) -> Iterable[Diagnostic]:
@@ -475,7 +526,8 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                 hint="move the start into free space",
             )
         )
-    inside = inside_building(world)
+    raster = _check_raster(world)
+    inside = _inside_grid(raster)
     for i, goal in enumerate(model.goals):
         if not inside(goal[0], goal[1]):
             out.append(
@@ -541,6 +593,8 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                     hint="list at least three corners that are not on one line",
                 )
             )
+        else:
+            out.extend(_free_space_diagnostics(poly, raster))
     elif isinstance(spec, list):
         first: dict[str, int] = {}
         for i, given in enumerate(spec):
