@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import IO
 
@@ -41,7 +41,7 @@ from smartloc.errors import InputFileError
 from smartloc.io._text import LineIssues, read_lines
 from smartloc.io.records import LaserScan, OdometryReading, TruePose
 from smartloc.io.robot_log import RobotLog
-from smartloc.se2 import Pose2D
+from smartloc.se2 import Pose2D, between
 
 __all__ = [
     "DEFAULT_MAX_RANGE",
@@ -323,17 +323,21 @@ def read_carmen(path: str | Path, *, strict: bool = False) -> RobotLog:
             (strict) has a malformed line.
     """
     log = RobotLog(path=str(path), format="carmen")
+    robot_lasers: list[int] = []  # indices in log.scans of ROBOTLASER lines
     for item in iter_carmen(path, strict=strict, issues=log.issues):
         log.message_counts[item.message] += 1
         if item.param is not None:
             log.params[item.param[0]] = item.param[1]
         rec = item.record
         if isinstance(rec, LaserScan):
+            if item.message.startswith("ROBOTLASER"):
+                robot_lasers.append(len(log.scans))
             (log.rear_scans if item.message == "RLASER" else log.scans).append(rec)
         elif isinstance(rec, OdometryReading):
             log.odometry.append(rec)
         elif isinstance(rec, TruePose):
             log.truth.append(rec)
+    _mount_robot_lasers(log, robot_lasers)
     if not log.message_counts:
         hint = "a CARMEN log has lines like 'FLASER 180 ...' or 'ODOM x y theta ...'"
         if _NUMBER_FIRST in log.issues.skipped:
@@ -348,6 +352,38 @@ def read_carmen(path: str | Path, *, strict: bool = False) -> RobotLog:
             hint=hint,
         )
     return log
+
+
+#: ROBOTLASER laser poses within this of one offset from the robot poses give the mounting.
+_STEADY_M = 1e-3
+_STEADY_RAD = 1e-3
+
+
+def _mount_robot_lasers(log: RobotLog, indices: list[int]) -> None:
+    """Give ROBOTLASER scans the mounting their laser and robot poses imply.
+
+    A ROBOTLASER line carries the laser's pose and the robot's (CARMEN: laser = robot ⊕
+    offset). When every such line implies the same offset (within 1 mm and 1 mrad, the
+    precision of a written log) it is the laser's mounting, as ``write_carmen`` writes it; a
+    varying one (a laser pose corrected apart from the odometry) is left alone.
+    """
+    scans = [log.scans[i] for i in indices]
+    paired = [s for s in scans if s.laser_pose is not None and s.odometry is not None]
+    if not paired or len(paired) != len(scans):
+        return
+    rel = between(
+        np.array([s.odometry for s in paired], dtype=np.float64),
+        np.array([s.laser_pose for s in paired], dtype=np.float64),
+    ).reshape(-1, 3)
+    mount = np.median(rel, axis=0)
+    spread = np.abs(rel - mount).max(axis=0)
+    if spread[0] > _STEADY_M or spread[1] > _STEADY_M or spread[2] > _STEADY_RAD:
+        return
+    if not np.any(np.abs(mount) > np.array([_STEADY_M, _STEADY_M, _STEADY_RAD])):
+        return
+    offset = Pose2D(*(round(float(v), 6) + 0.0 for v in mount))
+    for i in indices:
+        log.scans[i] = replace(log.scans[i], laser_offset=offset)
 
 
 def _fmt(values: Iterable[float], digits: int) -> str:

@@ -115,6 +115,10 @@ _MOUNT_TOLERANCE_DEG = 0.5
 
 def _mounting_source(log: RobotLog) -> str:
     if log.format == "carmen":
+        first = log.scans[0].laser_offset
+        robot_laser = any(m.startswith("ROBOTLASER") for m in log.message_counts)
+        if robot_laser and any(abs(v) > 0 for v in first):
+            return "ROBOTLASER laser and robot poses"
         for name in ("robot_frontlaser_offset", "robot_front_laser_offset"):
             if name in log.params:
                 return f"PARAM {name}"

@@ -65,3 +65,42 @@ def test_the_cmu_log_says_where_its_mounting_comes_from() -> None:
     mount = summarize_log(log)["laser"]["mounting"]
     assert mount["x_m"] == pytest.approx(0.25)
     assert "CMU" in mount["source"]
+
+
+def test_a_robotlaser_log_keeps_its_mounting_through_a_write_and_a_read(tmp_path: Path) -> None:
+    """write_carmen writes other geometries as ROBOTLASER1 with laser = robot ⊕ mounting."""
+    from dataclasses import replace
+
+    from smartloc.io.carmen import write_carmen
+
+    path = _write_log(tmp_path / "c.log", offset=0.2, param=True)
+    scans = [
+        replace(s, angle_min=-1.0, angle_increment=0.5)  # not FLASER geometry
+        for s in read_log(path).scans
+    ]
+    assert scans[0].laser_offset.x == pytest.approx(0.2)
+    write_carmen(tmp_path / "robotlaser.log", scans)
+    back = read_log(tmp_path / "robotlaser.log")
+    assert back.message_counts["ROBOTLASER1"] == 10
+    assert back.scans[0].laser_offset.x == pytest.approx(0.2)
+    assert back.scans[0].laser_offset.y == 0.0
+    mount = summarize_log(back)["laser"]["mounting"]
+    assert mount["source"] == "ROBOTLASER laser and robot poses"
+    assert "laser_poses_imply" not in mount
+
+
+def test_robotlaser_poses_that_do_not_agree_leave_the_mounting_at_the_centre(
+    tmp_path: Path,
+) -> None:
+    from dataclasses import replace
+
+    from smartloc.io.carmen import write_carmen
+    from smartloc.se2 import Pose2D
+
+    path = _write_log(tmp_path / "d.log", offset=0.0, param=False)
+    scans = [
+        replace(s, angle_min=-1.0, angle_increment=0.5, laser_pose=Pose2D(0.1 * i, 0.0, 0.0))
+        for i, s in enumerate(read_log(path).scans)  # a corrected pose, not odometry + mount
+    ]
+    write_carmen(tmp_path / "corrected.log", scans)
+    assert read_log(tmp_path / "corrected.log").scans[3].laser_offset == Pose2D(0.0, 0.0, 0.0)
