@@ -160,6 +160,25 @@ class Registry:
             )
         return out
 
+    def idle_plugins(self) -> dict[str, tuple[str, ...]]:
+        """Plugins that implement no hook, with their functions named like a hook.
+
+        pluggy registers such a plugin without a word: its functions lack the
+        ``@smartloc.hookimpl`` mark (or carry another project's marker), so it provides
+        nothing and a config naming its parts reads "no plugin provides ...".
+
+        Returns:
+            Plugin name -> the names of its unmarked hook-named functions (may be empty).
+        """
+        hook_names = {name for name in dir(self.pm.hook) if name.startswith("smartloc_")}
+        idle: dict[str, tuple[str, ...]] = {}
+        for name, plugin in self.pm.list_name_plugin():
+            if plugin is None or name is None or self.pm.get_hookcallers(plugin):
+                continue
+            unmarked = tuple(sorted(n for n in hook_names if callable(getattr(plugin, n, None))))
+            idle[str(name)] = unmarked
+        return idle
+
     def _lookup(self, kind: str, table: Mapping[str, Provided[S]], name: str) -> Provided[S]:
         try:
             return table[name]

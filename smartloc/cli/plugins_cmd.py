@@ -59,6 +59,7 @@ def plugins(part: str | None, fmt: str) -> None:
                     for k, v in registry.behaviours.items()
                 },
                 "sources": {k: v.spec.description for k, v in registry.sources.items()},
+                "without_hooks": {k: list(v) for k, v in registry.idle_plugins().items()},
             }
         )
         return
@@ -78,8 +79,20 @@ def plugins(part: str | None, fmt: str) -> None:
             if names:
                 provides.append(f"{kind}: {', '.join(names)}")
         dist = f"{info.distribution} {info.version}" if info.distribution else "(in Python)"
-        table.add_row(info.name, dist, "\n".join(info.hooks), "\n".join(provides))
+        table.add_row(info.name, dist, "\n".join(info.hooks) or "none", "\n".join(provides))
     console.print(table)
+    for name, unmarked in sorted(registry.idle_plugins().items()):
+        which = (
+            f": {', '.join(unmarked)} {'is' if len(unmarked) == 1 else 'are'} not marked"
+            if unmarked
+            else ""
+        )
+        console.print(
+            f"warning: plugin {name} implements no hook{which} (hint: mark each hook function"
+            " with @hookimpl, from smartloc import hookimpl; docs/plugins.md)",
+            markup=False,
+            highlight=False,
+        )
 
 
 def _show_part(registry: Registry, name: str, fmt: str) -> None:

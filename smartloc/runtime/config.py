@@ -31,6 +31,7 @@ an odometry localizer.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -247,13 +248,39 @@ def _options_diagnostics(
         return None, out
 
 
-def _unknown(kind: str, name: str, table: dict[str, Any], path: KeyPath) -> Diagnostic:
+def _idle_plugins_hint(idle: Mapping[str, tuple[str, ...]]) -> str:
+    """A sentence about installed plugins that implement no hook (``""`` when none).
+
+    Args:
+        idle: :meth:`smartloc.registry.Registry.idle_plugins`.
+    """
+    if not idle:
+        return ""
+    parts = []
+    for plugin, unmarked in sorted(idle.items()):
+        named = f" ({', '.join(unmarked)} not marked)" if unmarked else ""
+        parts.append(f"{plugin!r}{named}")
+    return (
+        f"; plugin{'s' if len(parts) > 1 else ''} {', '.join(parts)} implement"
+        f"{'' if len(parts) > 1 else 's'} no hook: mark its functions with @hookimpl"
+        " (from smartloc import hookimpl)"
+    )
+
+
+def _unknown(
+    kind: str,
+    name: str,
+    table: dict[str, Any],
+    path: KeyPath,
+    idle: Mapping[str, tuple[str, ...]] | None = None,
+) -> Diagnostic:
     close = difflib.get_close_matches(name, list(table), n=1)
     hint = f"did you mean {close[0]!r}? " if close else ""
     return Diagnostic(
         message=f"no plugin provides a {kind} named {name!r}",
         path=path,
-        hint=f"{hint}available: {', '.join(sorted(table)) or 'none'} (see `smartloc plugins`)",
+        hint=f"{hint}available: {', '.join(sorted(table)) or 'none'} (see `smartloc plugins`)"
+        + _idle_plugins_hint(idle or {}),
     )
 
 
@@ -338,6 +365,7 @@ def resolve_config(
     base_dir = path.parent if path is not None else Path.cwd()
     diags: list[Diagnostic] = []
     warnings: list[str] = []
+    idle = registry.idle_plugins()
 
     def resolve(
         kind: str, table: dict[str, Any], key: str, parts: tuple[PartConfig, ...]
@@ -356,7 +384,7 @@ def resolve_config(
                 )
             seen[part.part_name] = i
             if part.plugin not in table:
-                diags.append(_unknown(kind, part.plugin, table, (key, i, "plugin")))
+                diags.append(_unknown(kind, part.plugin, table, (key, i, "plugin"), idle))
                 continue
             provided = table[part.plugin]
             options, found = _options_diagnostics(
@@ -373,7 +401,7 @@ def resolve_config(
     sources = dict(registry.sources)
     source: ResolvedPart | None = None
     if config.source.plugin not in sources:
-        diags.append(_unknown("source", config.source.plugin, sources, ("source", "plugin")))
+        diags.append(_unknown("source", config.source.plugin, sources, ("source", "plugin"), idle))
     else:
         provided = sources[config.source.plugin]
         options, found = _options_diagnostics(
