@@ -54,6 +54,7 @@ from smartloc.runtime.faults import (
     check_estimate,
     check_monitor_output,
     guarded,
+    log_fault,
     raised_at,
 )
 from smartloc.runtime.record import CycleRecord, RunHeader, RunWriter, file_sha256
@@ -309,6 +310,7 @@ class Runtime:
         self.marking: engine.Marking = engine.initial_marking(self.cnet)
         self.cycle = 0
         self._faults: list[Fault] = []
+        self._logged_faults: set[str] = set()
         self._prev_odometry: Pose2D | None = None
         self._last_pose: Pose2D | None = None
         self._actions_cache: dict[engine.Marking, list[Mapping[str, ActionValue]]] = {}
@@ -364,6 +366,7 @@ class Runtime:
                 plugin=part.plugin,
                 stage="set_sample_mode",
                 faults=self._faults,
+                logged=self._logged_faults,
             )
 
     def _seed_region(self, region: Region) -> tuple[str, ...]:
@@ -389,7 +392,7 @@ class Runtime:
                 "observer", hook, plugin, hook, f"{type(exc).__name__}: {exc}", raised_at(exc)
             )
             self._faults.append(fault)
-            _LOG.warning("%s", fault.describe())
+            log_fault(fault, self._logged_faults)
 
     def _notify_step(self, cycle: int, step: engine.Step) -> None:
         for event, fired in step.by_event:
@@ -420,11 +423,18 @@ class Runtime:
                 plugin=part.plugin,
                 stage="apply",
                 faults=self._faults,
+                logged=self._logged_faults,
             )
 
     def _call(self, part: _Part, kind: FaultKind, stage: str, fn: Callable[[], Any]) -> Any:
         return guarded(
-            fn, kind=kind, part=part.name, plugin=part.plugin, stage=stage, faults=self._faults
+            fn,
+            kind=kind,
+            part=part.name,
+            plugin=part.plugin,
+            stage=stage,
+            faults=self._faults,
+            logged=self._logged_faults,
         )
 
     def _check_declared(self, part: _Part, events: tuple[str, ...]) -> None:

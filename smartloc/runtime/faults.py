@@ -33,6 +33,7 @@ __all__ = [
     "check_figures",
     "check_monitor_output",
     "guarded",
+    "log_fault",
     "raised_at",
 ]
 
@@ -115,6 +116,7 @@ def guarded(
     plugin: str,
     stage: str,
     faults: list[Fault],
+    logged: set[str] | None = None,
 ) -> T | None:
     """Call a plugin part; on any exception log and record a fault and return ``None``.
 
@@ -125,6 +127,9 @@ def guarded(
         plugin: Its plugin.
         stage: What is being called.
         faults: The list the fault is appended to.
+        logged: Faults already warned about (their :meth:`Fault.describe`); a fault seen
+            before is recorded but logged at debug level only, so a part failing every cycle
+            does not flood standard error. ``None``: warn every time.
 
     Returns:
         What ``call`` returned, or ``None`` when it raised.
@@ -135,8 +140,25 @@ def guarded(
         where = "" if isinstance(exc, PluginOutputError) else raised_at(exc)
         fault = Fault(kind, part, plugin, stage, f"{type(exc).__name__}: {exc}", where)
         faults.append(fault)
-        _LOG.warning("%s", fault.describe())
+        log_fault(fault, logged)
         return None
+
+
+def log_fault(fault: Fault, logged: set[str] | None = None) -> None:
+    """Warn about a fault the first time it happens (see :func:`guarded`'s ``logged``).
+
+    Args:
+        fault: The fault.
+        logged: Faults already warned about; updated.
+    """
+    text = fault.describe()
+    if logged is None:
+        _LOG.warning("%s", text)
+    elif text in logged:
+        _LOG.debug("%s", text)
+    else:
+        logged.add(text)
+        _LOG.warning("%s (the same fault again is recorded, not logged)", text)
 
 
 def _finite_number(value: Any) -> bool:
