@@ -3,7 +3,9 @@
 The map is built into a temporary folder exactly as ``smartloc map build`` builds it
 (:func:`smartloc.bench.accuracy.build_wean_map`), then robotdata1 is replayed globally on it
 with ``configs/replay_wean.yaml`` (:func:`smartloc.bench.accuracy.wean_bar`, no ceiling search).
-About 30-60 s: one map build of 2,251 scans and one replay of 713.
+About 30-60 s: one map build of 2,251 scans and one replay of 713. The last test localizes
+robotdata1's first 225 scans on a same-day map of its scans 225-712, with and without the
+estimate refinement by beam agreement (one map build of 488 scans, two replays of 225).
 """
 
 from __future__ import annotations
@@ -77,3 +79,35 @@ def test_most_beams_agree_where_wean_dat_reaches_no_scan(run: dict[str, Any]) ->
 )
 def test_the_issue_bar(run: dict[str, Any]) -> None:
     assert run["passed"]
+
+
+@pytest.fixture(scope="module")
+def later_part_map(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A same-day map: robotdata1's scans 225-712 (the way back and the west end)."""
+    out = tmp_path_factory.mktemp("wean_split") / "later.yaml"
+    build_wean_map(shared_file("laser/cmu-wean/robotdata1.log.gz"), out, start_scan=225)
+    return out
+
+
+def test_the_refinement_raises_the_agreement_on_a_same_day_map(later_part_map: Path) -> None:
+    """robotdata1's scans 0-224 on the map of its scans 225-712, with and without refinement.
+
+    Measured (seeds 0-3, docs/benchmarks.md): 0.76, 0.70, 0.85, 0.85 of the later scans at
+    80 % without, 0.86, 0.83, 0.92, 0.92 with the agreement refinement, the same wrong poses;
+    the floors leave a margin for other machines, not the bar.
+    """
+    log = shared_file("laser/cmu-wean/robotdata1.log.gz")
+    config = REPO / "configs" / "replay_wean.yaml"
+    cases = {
+        name: wean_bar(log, later_part_map, model, 0, config=config, ceiling=False, max_scans=225)
+        for name, model in (("plain", MODELS[SHIPPED]), ("refined", MODELS["agreement"]))
+    }
+    plain, refined = cases["plain"], cases["refined"]
+    assert refined["converged_after_scans"] == plain["converged_after_scans"]
+    assert refined["reliability_at_least_80_share"] >= 0.8
+    assert refined["reliability_at_least_80_share"] >= plain["reliability_at_least_80_share"] + 0.05
+    # The monitors judge the filter's own estimate: the same belief, the same decisions.
+    assert refined["filter_reliability_at_least_80_share"] == pytest.approx(
+        plain["reliability_at_least_80_share"]
+    )
+    assert refined["absolute_poses_outside_free_space"] == 0
