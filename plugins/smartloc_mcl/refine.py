@@ -33,7 +33,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 from numba import njit
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 from scipy import ndimage
 
 from smartloc.maps.grid import OccupancyGrid
@@ -112,6 +112,15 @@ class RefineOptions(BaseModel):
         "so the next prediction starts from the refined belief; off: the samples are "
         "unchanged [G].",
     )
+
+    @field_validator("grid")
+    @classmethod
+    def _odd(cls, value: int) -> int:
+        if value % 2 == 0:
+            raise ValueError(
+                f"refine.grid must be odd so the lattice has a centre, e.g. {value + 1}"
+            )
+        return value
 
     @property
     def enabled(self) -> bool:

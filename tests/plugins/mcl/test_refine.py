@@ -69,6 +69,11 @@ def test_off_by_default() -> None:
     assert RefineOptions(method="agreement").enabled
 
 
+def test_an_even_lattice_is_refused_with_the_fix() -> None:
+    with pytest.raises(ValueError, match="must be odd"):
+        RefineOptions(method="agreement", grid=6)
+
+
 def test_the_score_counts_agreeing_beams_first() -> None:
     z = np.array([1.0, 2.0, 3.0, 4.0])
     zhat = np.array([[1.0, 2.0, 9.0, 9.0], [1.09, 2.19, 3.29, 9.0]])
