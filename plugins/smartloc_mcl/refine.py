@@ -250,7 +250,12 @@ def _lattice_round(
                 u, v, _ = laser_grid(x, y, th)
                 count = 0.0
                 margin = 0.0
+                # A candidate that cannot reach the best count any more is dropped (the
+                # margin term is below 1); the centre is always scored in full.
+                bound = best_score - 1.0 if not (t == 0 and i == 0 and j == 0) else -2.0
                 for b in range(n):
+                    if count + (n - b) < bound:
+                        break
                     if inv[b] == 0.0:
                         continue
                     zh = (k0[b] - nu[b] * u - nv[b] * v) * inv[b]
