@@ -165,8 +165,10 @@ def build(
     builder = MapBuilder(
         options, line_detector=scan_lines, simulated_lines=simulated if features else None
     )
-    show = fmt == "text" and not quiet
-    with Progress(disable=not show, transient=True) as progress:
+    err = err_console()
+    # on standard error, and only on a terminal: a disabled bar still left a blank line on stdout
+    show = fmt == "text" and not quiet and err.is_terminal
+    with Progress(console=err, disable=not show, transient=True) as progress:
         task = progress.add_task("registering scans", total=len(scans))
         for scan in scans:
             builder.add(scan)
