@@ -556,6 +556,16 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                     hint=f"use at least {closest:.2f} m",
                 )
             )
+        if isinstance(event, CrowdEvent) and event.count > model.people.max_count:
+            out.append(
+                Diagnostic(
+                    f"a crowd of {event.count} people, but the world holds at most"
+                    f" {model.people.max_count} (people.max_count)",
+                    path=("events", i, "count"),
+                    hint=f"gather {model.people.max_count} people or fewer, or raise"
+                    " people.max_count",
+                )
+            )
         if isinstance(event, KidnapEvent):
             tx, ty, _ = event.to
             if not inside(tx, ty):
