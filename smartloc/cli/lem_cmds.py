@@ -32,7 +32,7 @@ def lem() -> None:
 @click.argument("world_name", metavar="WORLD")
 @click.option("--out", "out", type=click.Path(dir_okay=False, path_type=Path), required=True,
               help="LEM set file to write (.npz).")  # fmt: skip
-@click.option("--seed", type=int, default=0, show_default=True,
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
               help="Seeds the simulated corner measurements.")  # fmt: skip
 @click.option("--cell", "cell_m", type=click.FloatRange(min=0, min_open=True), default=0.1,
               show_default=True, help="Template cell size, metres [G].")  # fmt: skip

@@ -51,7 +51,8 @@ def _kidnap(text: str) -> KidnapEvent:
 @click.argument("world_name", metavar="WORLD")
 @click.option("--steps", type=click.IntRange(min=1), default=1000, show_default=True,
               help="Frames to simulate (one per laser or sonar event).")  # fmt: skip
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of every random draw.")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Seed of every random draw.")  # fmt: skip
 @click.option("--people", type=click.IntRange(min=0), default=None,
               help="Number of people (default: the world's count).")  # fmt: skip
 @click.option("--mode", type=click.Choice(["random", "planned", "stop"]), default="random",

@@ -132,7 +132,9 @@ def check(world_name: str, fmt: str) -> None:
     default=None,
     help="With --at: number of people (default: the world's).",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="With --at: the seed.")
+@click.option(
+    "--seed", type=click.IntRange(min=0), default=0, show_default=True, help="With --at: the seed."
+)
 @click.option(
     "--mode",
     type=click.Choice(["random", "planned", "stop"]),

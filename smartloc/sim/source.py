@@ -40,7 +40,9 @@ class SimulatorSourceOptions(BaseModel):
         description="A bundled world's name or a world file (relative to the config's folder).",
     )
     people: int | None = Field(None, ge=0, description="Number of people (default: the world's).")
-    seed: int | None = Field(None, description="Fix the simulation seed (default: from the run).")
+    seed: int | None = Field(
+        None, ge=0, description="Fix the simulation seed (default: from the run)."
+    )
     max_frames: int | None = Field(None, ge=1, description="End the source after this many.")
     frames: Literal["scan", "event"] = Field(
         "scan",
