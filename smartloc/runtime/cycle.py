@@ -21,7 +21,7 @@ import logging
 import math
 import time
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import partial
 from typing import Any
 
@@ -267,6 +267,8 @@ class Runtime:
         self.cnet: CompiledNet = compile_net(loaded.net)
         self.bound = loaded.config.closure_bound
         laser = loaded.config.sensors.laser
+        #: The config's laser mounting, given to scans that carry none of their own.
+        self._laser_offset = Pose2D(*laser.offset) if any(laser.offset) else None
         parts = (*loaded.localizers, *loaded.monitors, *loaded.behaviours)
         rngs = [
             np.random.default_rng(s)
@@ -437,6 +439,18 @@ class Runtime:
             logged=self._logged_faults,
         )
 
+    def _mounted(self, frame: Frame) -> Frame:
+        """The frame with the config's laser mounting on a scan that has none (all zero).
+
+        A log or a frames file may not say where the laser sits; the robot config's
+        ``sensors.laser.offset`` then holds for every part alike (MCL, the monitors' ray
+        casts, LEM), not only for those that read it from their context.
+        """
+        scan = frame.scan
+        if self._laser_offset is None or scan is None or any(scan.laser_offset):
+            return frame
+        return replace(frame, scan=replace(scan, laser_offset=self._laser_offset))
+
     def _check_declared(self, part: _Part, events: tuple[str, ...]) -> None:
         """Warn once per event a monitor raises but its spec does not declare."""
         declared = self._declared_events.get(part.name, frozenset())
@@ -484,6 +498,7 @@ class Runtime:
         """
         if not self._started:
             self.start()
+        frame = self._mounted(frame)
         cycle = self.cycle
         self.control.current_cycle = cycle
         self.control.said.clear()
