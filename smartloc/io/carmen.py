@@ -41,7 +41,7 @@ from smartloc.errors import InputFileError
 from smartloc.io._text import LineIssues, read_lines
 from smartloc.io.records import LaserScan, OdometryReading, TruePose
 from smartloc.io.robot_log import RobotLog
-from smartloc.se2 import Pose2D, between
+from smartloc.se2 import Pose2D, between, wrap_angle
 
 __all__ = [
     "DEFAULT_MAX_RANGE",
@@ -375,8 +375,12 @@ def _mount_robot_lasers(log: RobotLog, indices: list[int]) -> None:
         np.array([s.odometry for s in paired], dtype=np.float64),
         np.array([s.laser_pose for s in paired], dtype=np.float64),
     ).reshape(-1, 3)
+    # headings relative to the first one, wrapped: a laser facing backwards sits at +-pi
+    turns = wrap_angle(rel[:, 2] - rel[0, 2])
     mount = np.median(rel, axis=0)
+    mount[2] = wrap_angle(rel[0, 2] + np.median(turns))
     spread = np.abs(rel - mount).max(axis=0)
+    spread[2] = np.abs(wrap_angle(rel[:, 2] - mount[2])).max()
     if spread[0] > _STEADY_M or spread[1] > _STEADY_M or spread[2] > _STEADY_RAD:
         return
     if not np.any(np.abs(mount) > np.array([_STEADY_M, _STEADY_M, _STEADY_RAD])):
