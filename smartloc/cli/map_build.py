@@ -147,6 +147,12 @@ def build(
             f"{out_dir} already holds {', '.join(existing)}; pass --force to overwrite"
         )
     log = read_log(log_file)  # before the folder is made: a bad log leaves nothing behind
+    if not log.scans:
+        raise UserError(
+            f"{log_file}: the log has no laser scans, nothing to map (hint: map build needs"
+            " laser lines, e.g. FLASER or ROBOTLASER1 in CARMEN; `smartloc log info` lists"
+            " what the log holds)"
+        )
     if start_scan >= len(log.scans):
         raise UserError(
             f"{log_file}: --start-scan {start_scan} skips every scan (the log has "
