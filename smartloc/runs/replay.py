@@ -358,6 +358,12 @@ def replay(
     frames = all_frames[options.start_scan : end]
     loaded, registry = load_replay_config(options.config, options.log)
     loaded = _override_primary(loaded, options.primary_options)
+    mount = loaded.config.sensors.laser.offset
+    if any(mount):  # the config's mounting for scans without one, the map included
+        from smartloc.runtime.cycle import with_laser_mounting
+
+        all_frames = [with_laser_mounting(f, Pose2D(*mount)) for f in all_frames]
+        frames = all_frames[options.start_scan : end]
     grid = _load_map(options, loaded, all_frames)
     initial = options.initial_pose
     if initial is None and not options.global_localization and frames[0].truth is not None:

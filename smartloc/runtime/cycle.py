@@ -61,7 +61,7 @@ from smartloc.runtime.record import CycleRecord, RunHeader, RunWriter, file_sha2
 from smartloc.se2 import Pose2D
 from smartloc.sources import ClosedLoopSource, Frame, InputSource, MotionCommand
 
-__all__ = ["RunResult", "Runtime", "RuntimeControl"]
+__all__ = ["RunResult", "Runtime", "RuntimeControl", "with_laser_mounting"]
 
 _LOG = logging.getLogger("smartloc.runtime")
 _ZERO = Pose2D(0.0, 0.0, 0.0)
@@ -174,6 +174,26 @@ def _checked_estimate(part: _Part) -> Estimate:
 
 def _checked_output(part: _Part, view: CycleView) -> MonitorOutput:
     return check_monitor_output(part.obj.evaluate(view), f"monitor {part.name}")
+
+
+def with_laser_mounting(frame: Frame, offset: Pose2D | None) -> Frame:
+    """The frame with ``offset`` as the laser mounting of a scan that has none (all zero).
+
+    A log or a frames file may not say where the laser sits; the robot config's
+    ``sensors.laser.offset`` then holds for every part alike (MCL, the monitors' ray casts,
+    LEM, a map built from the scans), not only for those that read it from their context.
+
+    Args:
+        frame: A frame.
+        offset: The config's mounting, or ``None`` for none.
+
+    Returns:
+        The frame, with the mounting on its scan where the scan had none.
+    """
+    scan = frame.scan
+    if offset is None or scan is None or any(scan.laser_offset):
+        return frame
+    return replace(frame, scan=replace(scan, laser_offset=offset))
 
 
 def _undeclared_event_message(
@@ -440,16 +460,7 @@ class Runtime:
         )
 
     def _mounted(self, frame: Frame) -> Frame:
-        """The frame with the config's laser mounting on a scan that has none (all zero).
-
-        A log or a frames file may not say where the laser sits; the robot config's
-        ``sensors.laser.offset`` then holds for every part alike (MCL, the monitors' ray
-        casts, LEM), not only for those that read it from their context.
-        """
-        scan = frame.scan
-        if self._laser_offset is None or scan is None or any(scan.laser_offset):
-            return frame
-        return replace(frame, scan=replace(scan, laser_offset=self._laser_offset))
+        return with_laser_mounting(frame, self._laser_offset)
 
     def _check_declared(self, part: _Part, events: tuple[str, ...]) -> None:
         """Warn once per event a monitor raises but its spec does not declare."""
