@@ -238,7 +238,8 @@ def _options_diagnostics(
 ) -> tuple[BaseModel | None, list[Diagnostic]]:
     checked = _strict(model)
     try:
-        checked.model_validate(values)
+        if checked is not model:  # a typo check only: the part gets its own model's instance
+            checked.model_validate(values)
         return model.model_validate(values), []
     except ValidationError as exc:
         sub = _subdoc(doc, prefix)
