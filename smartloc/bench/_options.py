@@ -17,6 +17,7 @@ from typing import Any, TypeVar
 import click
 
 __all__ = [
+    "default_pnml_dir",
     "demo_seed_options",
     "mcc_models_option",
     "pnml_dir_option",
@@ -25,6 +26,11 @@ __all__ = [
 ]
 
 F = TypeVar("F", bound=Callable[..., Any])
+
+
+def default_pnml_dir() -> Path:
+    """``../shared/data/pnml`` beside the checkout: the MCC models' folder by default."""
+    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "pnml"
 
 
 def seed_option(help: str | None = None) -> Callable[[F], F]:
@@ -59,7 +65,7 @@ def repeat_option(default: int, help: str | None = None) -> Callable[[F], F]:
 def pnml_dir_option(func: F) -> F:
     """``--pnml-dir DIR`` (stored as ``pnml_dir``): the folder of MCC models, ``None`` default.
 
-    The benchmark resolves ``None`` to ``../shared/data/pnml`` beside the checkout.
+    The benchmark resolves ``None`` to :func:`default_pnml_dir`.
     """
     return click.option(
         "--pnml-dir",

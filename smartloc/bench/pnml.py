@@ -21,22 +21,20 @@ from typing import Any
 import click
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from smartloc.bench._options import mcc_models_option, pnml_dir_option, repeat_option
+from smartloc.bench._options import (
+    default_pnml_dir,
+    mcc_models_option,
+    pnml_dir_option,
+    repeat_option,
+)
 from smartloc.bench._timing import measure, result_envelope
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
 
 __all__ = ["BAR_LARGEST_READ_MS", "PnmlBenchOptions", "command", "run_pnml_bench"]
 
-#: Where the MCC models live, relative to the folder holding the checkout.
-DEFAULT_PNML = Path("shared") / "data" / "pnml"
-
 #: Median time to read the largest model, at most (ms).
 BAR_LARGEST_READ_MS = 200.0
-
-
-def _default_dir() -> Path:
-    return Path(__file__).resolve().parents[2].parent / DEFAULT_PNML
 
 
 class PnmlBenchOptions(BaseModel):
@@ -45,7 +43,7 @@ class PnmlBenchOptions(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     pnml_dir: Path = Field(
-        default_factory=_default_dir, description="Folder of MCC models (`<Model>/model.pnml`)."
+        default_factory=default_pnml_dir, description="Folder of MCC models (`<Model>/model.pnml`)."
     )
     models: tuple[str, ...] = Field((), description="Models to time; empty means all of them.")
     repeat: int = Field(5, ge=1, description="Timed samples per model and operation (count).")

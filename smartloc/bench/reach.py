@@ -34,15 +34,17 @@ import click
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from smartloc.bench._options import mcc_models_option, pnml_dir_option, repeat_option
+from smartloc.bench._options import (
+    default_pnml_dir,
+    mcc_models_option,
+    pnml_dir_option,
+    repeat_option,
+)
 from smartloc.bench._timing import result_envelope, stats_from_samples
 from smartloc.cli._common import EXIT_CHECK_FAILED, emit_json, format_option, out_console
 from smartloc.errors import UserError
 
 __all__ = ["ReachBenchOptions", "command", "default_pnml_dir", "run_reach_bench"]
-
-#: Where the MCC models live, relative to the folder holding the checkout.
-DEFAULT_PNML = Path("shared") / "data" / "pnml"
 
 #: Models timed by default (the issue's three).
 DEFAULT_MODELS: tuple[str, ...] = (
@@ -61,11 +63,6 @@ BAR_MEMORY_MB = 4096.0
 BAR_SNAKES_RATIO = 300.0
 #: The SNAKES bar is judged on models with at least this many states (Philosophers-PT-000005).
 BAR_SNAKES_MIN_STATES = 243
-
-
-def default_pnml_dir() -> Path:
-    """``../shared/data/pnml`` beside the checkout."""
-    return Path(__file__).resolve().parents[2].parent / DEFAULT_PNML
 
 
 class ReachBenchOptions(BaseModel):

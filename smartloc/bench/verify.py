@@ -19,7 +19,7 @@ from typing import Any
 
 import click
 
-from smartloc.bench._options import pnml_dir_option, repeat_option
+from smartloc.bench._options import default_pnml_dir, pnml_dir_option, repeat_option
 from smartloc.bench._timing import TimingStats, measure, result_envelope
 from smartloc.cli._common import emit_json, format_option, out_console
 from smartloc.errors import UserError
@@ -39,10 +39,6 @@ CTL_FORMULAS: tuple[str, ...] = (
     "A[true U !{p}]",
     "E[{p} U deadlock]",
 )
-
-
-def _pnml_dir() -> Path:
-    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "pnml"
 
 
 def _ctl_on_model(model_file: Path, repeat: int) -> dict[str, Any]:
@@ -127,7 +123,7 @@ def run_benchmark(
     ]
     named = model is not None
     model = model or DEFAULT_CTL_MODEL
-    model_file = (pnml_dir or _pnml_dir()) / model / "model.pnml"
+    model_file = (pnml_dir or default_pnml_dir()) / model / "model.pnml"
     if model_file.is_file():
         results["ctl"] = _ctl_on_model(model_file, repeat)
     elif named:
