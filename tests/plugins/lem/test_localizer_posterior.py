@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,6 +20,7 @@ from smartloc_lem.localizer import (
     SubdivisionPosterior,
     posterior_parts,
 )
+from smartloc_mcl import MclOptions
 from smartloc_mcl.region import WeightedRegions, region_parts
 
 _SCAN = LaserScan(0.0, np.full(5, 10.0), -1.0, 0.5, 10.0)
@@ -145,3 +147,34 @@ def test_the_runtime_check_keeps_the_posterior_parts(office_world: Any, office_l
     assert np.array_equal(
         checked.part_weights, loc.final[[office_lemset.ids.index(p.id) for p in checked.parts]]
     )
+
+
+def test_the_documented_posterior_variant_is_a_valid_office_config(tmp_path: Path) -> None:
+    """docs/lem.md's YAML of the posterior variant, merged into the office config, loads."""
+    import re
+
+    import yaml
+
+    from smartloc.demo import bundled_config_path
+    from smartloc.registry import build_registry
+    from smartloc.runtime import load_config
+
+    doc = (Path(__file__).resolve().parents[3] / "docs" / "lem.md").read_text(encoding="utf-8")
+    section = doc[doc.index("The variant measured best") :]
+    block = re.search(r"```yaml\n(.*?)```", section, re.S)
+    assert block is not None
+    variant = yaml.safe_load(block.group(1))
+    office = bundled_config_path("office_floor")
+    data = yaml.safe_load(office.read_text(encoding="utf-8"))
+    for key in ("localizers", "behaviours"):
+        for part in variant[key]:
+            target = next(p for p in data[key] if p["plugin"] == part["plugin"])
+            target.setdefault("options", {}).update(part["options"])
+    path = tmp_path / "office_posterior.robot.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    loaded = load_config(path, build_registry())
+    lem = next(p for p in loaded.localizers if p.name == "lem").options
+    assert isinstance(lem, LemLocalizerOptions)
+    assert (lem.region, lem.posterior_max_parts, lem.first_step_s) == ("posterior", 3, 0.3)
+    mcl = next(p for p in loaded.localizers if p.name == "mcl").options
+    assert isinstance(mcl, MclOptions) and mcl.seed_candidates == 5
