@@ -635,7 +635,7 @@ class MonteCarloLocalizer:
         """
         o = self.options
         n = o.global_samples if self.mode == "global" else o.tracking_samples
-        keep = round(o.seed_keep * n)
+        keep = min(round(o.seed_keep * n), n - 1)  # seed_keep < 1: at least one seeded
         parts = region_parts(region)
         fresh = self._seeded_samples(parts, n - keep)
         if keep:
