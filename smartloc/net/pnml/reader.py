@@ -499,6 +499,13 @@ def parse_pnml(
             reader.error(txml, f"transition {tid!r} is invalid: {exc}", element=tid)
     for place_id, place_actions in net_ext.actions.items():
         actions.setdefault(place_id, {}).update(place_actions)
+    if transitions and all(t.event is None for t in transitions):
+        reader.warn(
+            net_xml,
+            "no transition has an event, so as a behaviour net every transition is immediate",
+            "check it as a P/T net (smartloc analyze, smartloc verify --graph plain); a"
+            " smartloc net edited in another tool gets its events back from its YAML source",
+        )
     if reader.errors:
         raise reader.fail()
     try:
