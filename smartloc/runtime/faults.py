@@ -127,7 +127,7 @@ def guarded(
         plugin: Its plugin.
         stage: What is being called.
         faults: The list the fault is appended to.
-        logged: Faults already warned about (their :meth:`Fault.describe`); a fault seen
+        logged: Faults already warned about (see :func:`log_fault`); a fault seen
             before is recorded but logged at debug level only, so a part failing every cycle
             does not flood standard error. ``None``: warn every time.
 
@@ -144,20 +144,34 @@ def guarded(
         return None
 
 
+def _same_way(fault: Fault) -> str:
+    """What makes two faults the same: the part and stage, and where and what it raised.
+
+    An exception's message often carries the values of the cycle (``index 412 is out of
+    bounds``); the same exception type raised at the same line counts as the same fault.
+    Malformed output (no ``where``) is told apart by its whole description.
+    """
+    if not fault.where:
+        return fault.describe()
+    kind = fault.error.split(":", 1)[0]
+    return f"{fault.kind}|{fault.part}|{fault.plugin}|{fault.stage}|{kind}|{fault.where}"
+
+
 def log_fault(fault: Fault, logged: set[str] | None = None) -> None:
     """Warn about a fault the first time it happens (see :func:`guarded`'s ``logged``).
 
     Args:
         fault: The fault.
-        logged: Faults already warned about; updated.
+        logged: Faults already warned about (:func:`_same_way` keys); updated.
     """
     text = fault.describe()
+    key = _same_way(fault)
     if logged is None:
         _LOG.warning("%s", text)
-    elif text in logged:
+    elif key in logged:
         _LOG.debug("%s", text)
     else:
-        logged.add(text)
+        logged.add(key)
         _LOG.warning("%s (the same fault again is recorded, not logged)", text)
 
 
