@@ -15,10 +15,29 @@ PAGE = Path(__file__).resolve().parents[2] / "docs" / "plugins.md"
 #: Built-in parts documented on the page (other engineers' plugins have their own pages).
 BUILTIN_PARTS = {
     "localizers": ["dead_reckoning", "replay_figures"],
-    "monitors": ["hough_gate", "smart_monitors"],
+    "monitors": ["hough_gate", "smart_monitors", "update_timeout"],
     "behaviours": ["motion", "pose_source", "update_gate", "speech", "samples", "seed"],
     "sources": ["recorded"],
 }
+
+
+#: Built-in parts whose options are documented on a page of their own (tested there).
+OWN_PAGES = {"mcl": "mcl.md", "lem": "lem.md", "lem_monitor": "lem.md", "simulator": "simulator.md"}
+
+
+def test_every_registered_builtin_part_has_its_page() -> None:
+    """A part added to a built-in plugin is listed above, so its options are checked somewhere."""
+    registry = build_registry()
+    registered = {
+        name
+        for table in (registry.localizers, registry.monitors, registry.behaviours, registry.sources)
+        for name in table
+    }
+    listed = {name for names in BUILTIN_PARTS.values() for name in names} | set(OWN_PAGES)
+    assert registered <= listed, f"not documented anywhere: {sorted(registered - listed)}"
+    for name, page in OWN_PAGES.items():
+        text = (PAGE.parent / page).read_text(encoding="utf-8")
+        assert f"`{name}`" in text, f"{name} is not on docs/{page}"
 
 
 def _hooks() -> list[str]:
