@@ -102,7 +102,9 @@ def _print_summary(s: dict[str, Any]) -> None:
         table.add_row("true path", f"{s['truth_path_length_m']:.1f} m")
     for reason, n in s["skipped_lines"].items():
         first = s["first_line"].get(reason)
-        table.add_row("skipped", f"{n} lines: {reason} (first at line {first})")
+        table.add_row(
+            "skipped", f"{n} line{'' if n == 1 else 's'}: {reason} (first at line {first})"
+        )
     for reason, n in s["repaired_readings"].items():
         table.add_row("invalid readings", f"{n}: {reason}")
     console.print(table)

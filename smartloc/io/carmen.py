@@ -211,6 +211,46 @@ def _parse_new_laser(fields: list[str], issues: LineIssues, line: int) -> LaserS
     )
 
 
+#: The PARAMs the laser geometry is read from (:class:`_Geometry`): ``True`` where the value
+#: must be positive (field of view, resolution, maximum range), ``False`` for the mounting.
+_GEOMETRY_PARAMS: dict[str, bool] = {
+    name.format(p=p): positive
+    for p in ("front", "rear")
+    for name, positive in (
+        ("laser_{p}_laser_fov", True),
+        ("robot_{p}_laser_fov", True),
+        ("laser_{p}_laser_resolution", True),
+        ("robot_{p}_laser_resolution", True),
+        ("robot_{p}_laser_max", True),
+        ("laser_{p}_laser_max_range", True),
+        ("robot_{p}laser_offset", False),
+        ("robot_{p}_laser_offset", False),
+    )
+}
+
+
+def _check_geometry_param(name: str, value: str) -> None:
+    """Refuse a laser-geometry PARAM whose value is not a finite (positive) number.
+
+    It was read as absent (a word) or used as it was (``nan``, ``-180``), so a typo put
+    every beam of the log at the default geometry, or at NaN angles, without a word.
+    """
+    positive = _GEOMETRY_PARAMS.get(name)
+    if positive is None:
+        return
+    word = value.split()[0] if value.split() else ""
+    try:
+        number = float(word)
+    except ValueError:
+        number = math.nan
+    if not math.isfinite(number) or (positive and number <= 0):
+        need = "a positive number" if positive else "a finite number (metres)"
+        raise _MalformedLineError(
+            "bad laser geometry PARAM",
+            f"PARAM {name}: {word!r} is not {need}",
+        )
+
+
 def _parse_line(
     fields: list[str], params: dict[str, str], issues: LineIssues, line: int
 ) -> CarmenLine | None:
@@ -220,6 +260,7 @@ def _parse_line(
             raise _MalformedLineError("truncated line", "PARAM: needs a name and a value")
         # value is the field after the name; host and timestamp may follow
         value = fields[2] if len(fields) <= 5 else " ".join(fields[2:-2])
+        _check_geometry_param(fields[1], value)
         params[fields[1]] = value
         return CarmenLine(line, kind, param=(fields[1], value))
     if kind == "ODOM":
