@@ -94,7 +94,9 @@ def _story_table(story: Any, records: tuple[dict[str, Any], ...]) -> Table:
 
 @click.command("demo")
 @click.option("--world", help="A bundled world or world file (default: the config's); a world"
-              " with a bundled demo (office_floor) brings its config and scenario.")  # fmt: skip
+              " with a bundled demo (office_floor) brings its config and scenario; any other"
+              " runs under the hall's, so give it its own --config and --scenario"
+              " (docs/simulator.md, 'The demo in your own world').")  # fmt: skip
 @click.option("--seed", type=click.IntRange(min=0),
               help="Seed of the whole run (simulator, localizers, behaviours); default: the"
               " config's (1 for the hall).")  # fmt: skip
@@ -140,6 +142,8 @@ def demo(
       smartloc demo --seed 7 --out runs/demo7 --format json
       smartloc demo --force          # run again into runs/demo
       smartloc demo --world office_floor --out runs/office
+      smartloc demo --config docs/examples/my_lab/lab.robot.yaml \\
+          --scenario docs/examples/my_lab/lab.scenario.yaml --out runs/lab
     """
     from smartloc.demo import prepare_demo, run_demo
 
