@@ -150,6 +150,8 @@ def _mounting(log: RobotLog) -> dict[str, Any]:
     lasers = np.array([p[1] for p in pairs], dtype=np.float64)
     rel = between(odom, lasers).reshape(-1, 3)
     implied = np.median(rel, axis=0)
+    # the heading relative to the first one, wrapped: a laser facing backwards sits at +-pi
+    implied[2] = wrap_angle(rel[0, 2] + np.median(wrap_angle(rel[:, 2] - rel[0, 2])))
     steady = bool(np.all(np.percentile(np.abs(rel[:, :2] - implied[:2]), 90, axis=0) < 0.01))
     shift = float(np.hypot(implied[0] - mount.x, implied[1] - mount.y))
     turn = abs(math.degrees(float(wrap_angle(implied[2] - mount.theta))))

@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from smartloc.io.carmen import read_carmen, write_carmen
 from smartloc.io.records import LaserScan
+from smartloc.io.robot_log import summarize_log
 from smartloc.se2 import Pose2D, compose, wrap_angle
 
 
@@ -75,3 +76,15 @@ def test_any_steady_mounting_survives_the_round_trip(
     assert got.x == pytest.approx(x, abs=1e-5)
     assert got.y == pytest.approx(0.05, abs=1e-5)
     assert abs(float(wrap_angle(got.theta - theta))) < 1e-5
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_log_info_does_not_flag_a_rear_laser_it_read_right(tmp_path: Path, seed: int) -> None:
+    """The implied heading is a median of +pi and -pi headings: taken unwrapped it was 0."""
+    headings = np.random.default_rng(seed).uniform(-3.0, 3.0, 20)
+    path = tmp_path / "rear.log"
+    write_carmen(path, _scans(Pose2D(-0.1, 0.0, math.pi), headings))
+    mount = summarize_log(read_carmen(path))["laser"]["mounting"]
+    assert mount["source"] == "ROBOTLASER laser and robot poses"
+    assert abs(abs(mount["theta_deg"]) - 180.0) < 1e-3
+    assert "laser_poses_imply" not in mount
