@@ -33,7 +33,14 @@ from pydantic import BaseModel, ConfigDict, Field
 from smartloc.errors import ConfigError, Diagnostic
 from smartloc.filekinds import other_kind
 from smartloc.sim.geometry import point_in_polygon
-from smartloc.sim.world import CrowdEvent, KidnapEvent, SimWorld, build_world, inside_building
+from smartloc.sim.world import (
+    CrowdEvent,
+    KidnapEvent,
+    SimWorld,
+    build_world,
+    crowd_too_large,
+    inside_building,
+)
 from smartloc.yamlfile import LocatedYaml, load_yaml, validate_located
 
 __all__ = [
@@ -123,14 +130,7 @@ def scenario_world_diagnostics(scenario: DemoScenario, world: SimWorld) -> list[
     most = world.model.people.max_count
     for i, crowd in enumerate(scenario.crowds):
         if crowd.count > most:
-            out.append(
-                Diagnostic(
-                    f"a crowd of {crowd.count} people, but world {world.name!r} holds at most"
-                    f" {most} (its people.max_count)",
-                    path=("crowds", i, "count"),
-                    hint=f"gather {most} people or fewer, or raise people.max_count in the world",
-                )
-            )
+            out.append(crowd_too_large(crowd.count, most, ("crowds", i, "count"), world.name))
     places: list[tuple[tuple[str | int, ...], str, tuple[float, float, float]]] = []
     if isinstance(scenario.start, tuple):
         places.append((("start",), "start", scenario.start))

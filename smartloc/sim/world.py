@@ -58,6 +58,7 @@ __all__ = [
     "build_world",
     "bundled_worlds",
     "bundled_worlds_dir",
+    "crowd_too_large",
     "inside_building",
     "load_world",
     "with_events",
@@ -462,6 +463,30 @@ def _free_space_diagnostics(poly: FloatArray, grid: OccupancyGrid) -> list[Diagn
     return out
 
 
+def crowd_too_large(
+    count: int, most: int, path: tuple[str | int, ...], world: str | None = None
+) -> Diagnostic:
+    """The problem of a crowd of ``count`` people in a world that holds at most ``most``.
+
+    Args:
+        count: The people the crowd gathers.
+        most: The world's ``people.max_count``.
+        path: The key path of the crowd's ``count``.
+        world: The world's name, for a file that is not the world's own (a demo scenario).
+
+    Returns:
+        The located diagnostic with the fix.
+    """
+    where = "the world holds" if world is None else f"world {world!r} holds"
+    limit = "people.max_count" if world is None else "its people.max_count"
+    return Diagnostic(
+        f"a crowd of {count} people, but {where} at most {most} ({limit})",
+        path=path,
+        hint=f"gather {most} people or fewer, or raise people.max_count"
+        + ("" if world is None else " in the world"),
+    )
+
+
 def world_checks(model: World) -> Iterable[Diagnostic]:
     """Semantic checks of a world (ids, free start and goals, walkable routes, subdivisions).
 
@@ -557,15 +582,7 @@ def world_checks(model: World) -> Iterable[Diagnostic]:
                 )
             )
         if isinstance(event, CrowdEvent) and event.count > model.people.max_count:
-            out.append(
-                Diagnostic(
-                    f"a crowd of {event.count} people, but the world holds at most"
-                    f" {model.people.max_count} (people.max_count)",
-                    path=("events", i, "count"),
-                    hint=f"gather {model.people.max_count} people or fewer, or raise"
-                    " people.max_count",
-                )
-            )
+            out.append(crowd_too_large(event.count, model.people.max_count, ("events", i, "count")))
         if isinstance(event, KidnapEvent):
             tx, ty, _ = event.to
             if not inside(tx, ty):
