@@ -9,9 +9,11 @@ description: >-
   LocSucc/NotLocSucc and one of Obstacles/NotObstacles every cycle; t1..t4 take the events,
   the immediate transitions t5..t12 then move the other subsystems. The runtime raises
   LocalizerFault when a localizer plugin fails; t13 routes it like NotLocSucc (P1 -> P2), so
-  t6 and t10 fall back to random motion and dead reckoning (odometry). Nothing returns the
-  pose source from odometry (P6) to unknown (P5); a timeout transition for that is left to
-  the user. P8 is vanishing: t9 always moves its token on to P7.
+  t6 and t10 fall back to random motion and dead reckoning (odometry). A failing monitor
+  plugin raises MonitorFault, which t13m routes the same way (an unchecked localizer is not
+  trusted; the next cycle with LocSucc and no fault promotes again). Nothing returns the pose
+  source from odometry (P6) to unknown (P5); a timeout transition for that is left to the
+  user. P8 is vanishing: t9 always moves its token on to P7.
 
 places:
   - {id: P1, label: "State: Local Success"}
@@ -91,6 +93,11 @@ transitions:
   - id: t13
     label: "Event: LocalizerFault (a localizer plugin failed; treated like NotLocSucc)"
     event: LocalizerFault
+    in: [P1]
+    out: [P2]
+  - id: t13m
+    label: "Event: MonitorFault (a monitor plugin failed; treated like NotLocSucc)"
+    event: MonitorFault
     in: [P1]
     out: [P2]
 
@@ -178,6 +185,11 @@ properties:
   - name: fault_after_absolute_gives_odometry
     formula: AG (P7 -> AX[LocalizerFault] P6)
     description: A failing localizer plugin is handled like a failed match.
+  - name: monitor_fault_after_absolute_gives_odometry
+    formula: AG (P7 -> AX[MonitorFault] P6)
+    description: >-
+      A failing monitor plugin is handled like a failed match: without the monitors'
+      check the localizer's pose is not published as absolute.
   - name: obstacles_stop_the_update_in_one_cycle
     formula: AG AX[Obstacles] P12
     description: An Obstacles cycle always ends with the update skipped and "please move back".

@@ -101,6 +101,11 @@ transitions:
     event: LocalizerFault
     in: [P1]
     out: [P2]
+  - id: t13m
+    label: "Event: MonitorFault (a monitor plugin failed; treated like NotLocSucc)"
+    event: MonitorFault
+    in: [P1]
+    out: [P2]
   - id: t14
     label: "Event: UpdateTimeout (the update has been skipped too long: suspend the crowd rule)"
     event: UpdateTimeout
@@ -206,6 +211,11 @@ properties:
   - name: fault_after_absolute_gives_odometry
     formula: AG (P7 -> AX[LocalizerFault] P6)
     description: A failing localizer plugin is handled like a failed match.
+  - name: monitor_fault_after_absolute_gives_odometry
+    formula: AG (P7 -> AX[MonitorFault] P6)
+    description: >-
+      A failing monitor plugin is handled like a failed match: without the monitors'
+      check the localizer's pose is not published as absolute.
   - name: obstacles_stop_the_update_in_one_cycle
     formula: AG (!P13 -> AX[Obstacles] P12)
     description: >-

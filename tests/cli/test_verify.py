@@ -24,7 +24,7 @@ def run(*args: str) -> tuple[int, str, str]:
 def test_shipped_net_passes_with_table() -> None:
     code, out, _ = run(NET)
     assert code == 0
-    assert "move_back_only_when_crowded" in out and "25 properties, 0 failed" in out
+    assert "move_back_only_when_crowded" in out and "26 properties, 0 failed" in out
     assert "counterexample" not in out
 
 
@@ -62,7 +62,7 @@ def test_junit_report(tmp_path: Path) -> None:
     assert code == 1
     root = parse_xml(out_file).getroot()
     assert root.tag == "testsuites"
-    assert root.get("tests") == str(25 + 4) and root.get("failures") == "2"
+    assert root.get("tests") == str(26 + 4) and root.get("failures") == "2"
     suites = root.findall("testsuite")
     assert [s.get("name") for s in suites] == [NET, BROKEN]
     failures = suites[1].findall("testcase/failure")
@@ -114,7 +114,7 @@ def test_missing_file_exits_2_and_other_nets_still_run(tmp_path: Path) -> None:
     code, out, err = run(str(tmp_path / "absent.yaml"), NET, "--junit", str(junit))
     assert code == 2
     assert "absent.yaml" in err
-    assert "25 properties, 0 failed" in out
+    assert "26 properties, 0 failed" in out
     root = parse_xml(junit).getroot()
     assert root.get("errors") == "1"
     assert root.find("testsuite/testcase/error").get("type") == "InputError"

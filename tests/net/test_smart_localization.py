@@ -74,8 +74,8 @@ def test_initial_marking_and_actions(net: Net, cnet: CompiledNet) -> None:
         "P11": {"update": "normal"},
         "P12": {"say": "Please move back.", "update": "skip"},
     }
-    assert set(net.events) == {*PAPER_EVENTS, "LocalizerFault"}
-    assert "LocalizerFault" in net.description
+    assert set(net.events) == {*PAPER_EVENTS, "LocalizerFault", "MonitorFault"}
+    assert "LocalizerFault" in net.description and "MonitorFault" in net.description
 
 
 def test_labels_are_table_1_of_the_paper(net: Net) -> None:
@@ -175,6 +175,18 @@ def test_localizer_fault_falls_back_to_dead_reckoning(cnet: CompiledNet) -> None
     assert run_cycle(cnet, start(cnet).marking, ["LocalizerFault"]).fired == ()
 
 
+def test_monitor_fault_demotes_like_notlocsucc(cnet: CompiledNet) -> None:
+    """Without the monitors' check the localizer is not trusted: P1 -> P2, odometry."""
+    localized = marking_from_places(cnet, ["P1", "P4", "P7", "P10", "P11"])
+    step = run_cycle(cnet, localized, ["MonitorFault"])
+    assert step.fired == ("t13m", "t6", "t10")
+    assert places(cnet, step.marking) == marked("P2", "P3", "P6", "P10", "P11")
+    # raised after the other monitors' events: a LocSucc of the same cycle does not stand
+    both = run_cycle(cnet, localized, ["LocSucc", "NotObstacles", "MonitorFault"])
+    assert places(cnet, both.marking) == marked("P2", "P3", "P6", "P10", "P11")
+    assert run_cycle(cnet, start(cnet).marking, ["MonitorFault"]).fired == ()
+
+
 @pytest.mark.parametrize("name", ["start", "locsucc", "crowd", "people_leave"])
 def test_shipped_scenario_files_pass(name: str) -> None:
     assert name in bundled_scenario_names()
@@ -223,7 +235,7 @@ def test_variant_b_has_six_resting_markings(cnet: CompiledNet) -> None:
         for b in ("Obstacles", "NotObstacles")
         for order in ([a, b], [b, a])
     ]
-    for alphabet in (singles, pairs, [*pairs, ["LocalizerFault"]]):
+    for alphabet in (singles, pairs, [*pairs, ["LocalizerFault"], ["MonitorFault"]]):
         found = {frozenset(places(cnet, m)) for m in resting_markings(cnet, alphabet)}
         assert found == SIX_RESTING
 

@@ -33,7 +33,14 @@ NARROWED = {
     "invariant_crowd": "invariant(P9 + P10 + P13 == 1)",
 }
 
-MONITOR_EVENTS = ["LocSucc", "NotLocSucc", "Obstacles", "NotObstacles", "LocalizerFault"]
+MONITOR_EVENTS = [
+    "LocSucc",
+    "NotLocSucc",
+    "Obstacles",
+    "NotObstacles",
+    "LocalizerFault",
+    "MonitorFault",
+]
 
 
 @cache
@@ -58,7 +65,7 @@ def test_every_property_passes() -> None:
     failed = [r.name for r in report.properties if not r.passed]
     assert not failed
     assert report.graphs["behaviour"].states == 9 and report.graphs["plain"].states == 96
-    assert len(report.properties) == 33
+    assert len(report.properties) == 34
 
 
 def test_its_plain_state_space_equals_snakes_and_a_bfs_over_the_engine() -> None:

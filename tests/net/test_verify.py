@@ -58,8 +58,10 @@ def test_smart_localization_declares_what_the_paper_implies() -> None:
 
 def test_shipped_properties_hold_under_the_monitor_alphabet() -> None:
     """The monitors raise one of LocSucc/NotLocSucc and one of Obstacles/NotObstacles per
-    cycle, and the runtime may raise LocalizerFault: the verdicts do not change."""
-    cycles = cycles_from_patterns(["LocSucc|NotLocSucc, Obstacles|NotObstacles", "LocalizerFault"])
+    cycle, and the runtime may raise LocalizerFault or MonitorFault: the verdicts do not change."""
+    cycles = cycles_from_patterns(
+        ["LocSucc|NotLocSucc, Obstacles|NotObstacles", "LocalizerFault", "MonitorFault"]
+    )
     opts = VerifyOptions(behaviour=BehaviourOptions(cycles=cycles))
     report = verify_file(REPO / "nets" / "smart_localization.yaml", options=opts)
     assert report.passed, [r.name for r in report.properties if not r.passed]
