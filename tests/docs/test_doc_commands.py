@@ -243,6 +243,9 @@ EXPECTED_STATUS: dict[str, int] = {
     "smartloc verify docs/examples/livelock_net.yaml": 1,
     'smartloc net run nets/smart_localization.yaml --events "LocSuc,NotObstacles"': 2,
     'smartloc verify nets/smart_localization.yaml -p "AG (P13 -> AX[LocSuc] P9)"': 2,
+    "smartloc verify nets/smart_localization.yaml -p locsucc_gives_absolute_in_one_cycle"
+    ' --cycle "LocSucc|NotLocSucc,Obstacles|NotObstacles"'
+    ' --cycle "LocSucc|NotLocSucc,Obstacles|NotObstacles,MonitorFault"': 1,
     "smartloc eval ate missing.tum missing.tum --format json": 2,
     "smartloc replay run.log --max-scans -1 --format json": 2,
 }
