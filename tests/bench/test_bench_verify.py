@@ -16,7 +16,7 @@ def test_bench_verify_json_shape() -> None:
     result = run_benchmark(repeat=1, model="ERK-PT-000001")
     assert result["name"] == "verify"
     r = result["results"]
-    assert r["shipped"]["properties"] == 25 and r["shipped"]["median_us"] > 0
+    assert r["shipped"]["properties"] == 26 and r["shipped"]["median_us"] > 0
     assert r["behaviour_graph"]["repeat"] == 20
     ctl = r["ctl"]
     assert (ctl["model"], ctl["states"], ctl["edges"]) == ("ERK-PT-000001", 13, 30)

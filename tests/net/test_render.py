@@ -83,7 +83,7 @@ def test_shipped_net_has_every_element() -> None:
     net = load_net_yaml(REPO / "nets" / "smart_localization.yaml")
     dot = net_to_dot(net)
     assert len(re.findall(r'^  "p:P\d+" \[', dot, flags=re.M)) == 12
-    assert len(re.findall(r'^  "t:t\d+" \[', dot, flags=re.M)) == 13
+    assert len(re.findall(r'^  "t:t\d+m?" \[', dot, flags=re.M)) == 14
     n_arcs = sum(1 for t in net.transitions for _ in t.arcs())
     assert dot.count(" -> ") == n_arcs
     assert dot.count("style=dashed") == sum(len(t.read) for t in net.transitions)
