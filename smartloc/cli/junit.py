@@ -37,12 +37,15 @@ class NetOutcome:
         error: The input error otherwise.
         require_properties: ``verify --require-properties``: a report without properties is
             a failure (test case ``properties declared``, type ``NoProperties``).
+        hint: For a report without properties, how to give the net some (a PNML file
+            cannot hold a ``properties:`` block); empty: add a block or give -p FORMULA.
     """
 
     file: str
     report: NetReport | None = None
     error: UserError | None = None
     require_properties: bool = False
+    hint: str = ""
 
 
 def _clean(text: str) -> str:
@@ -125,7 +128,10 @@ def junit_xml(outcomes: Sequence[NetOutcome], *, timestamp: dt.datetime | None =
                     message="no properties, nothing was checked (--require-properties)",
                     type="NoProperties",
                 )
-                fail.text = "add a `properties:` block (docs/verification.md) or give -p FORMULA"
+                fail.text = (
+                    out.hint
+                    or "add a `properties:` block (docs/verification.md) or give -p FORMULA"
+                )
             for result in report.properties:
                 counts["tests"] += 1
                 case = ET.SubElement(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import shlex
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +24,7 @@ from smartloc.cli.junit import NetOutcome, property_explanation, write_junit
 from smartloc.cli.net_check import expand_net_files
 from smartloc.errors import InputFileError, NetFileError, UserError
 from smartloc.net.behaviour_graph import BehaviourOptions, cycles_from_patterns
-from smartloc.net.io import NET_SUFFIXES
+from smartloc.net.io import NET_SUFFIXES, load_net
 from smartloc.net.verify import NetReport, PropertyResult, VerifyOptions, verify_file
 from smartloc.resources import find_bundled_net
 
@@ -52,14 +53,57 @@ def _status(result: PropertyResult) -> Text:
     return Text("FAILED", style="bold red")
 
 
-#: Why a net without properties fails under ``--require-properties``.
-_NONE_REQUIRED = (
-    "no properties, nothing was checked, and --require-properties asks for at least one"
-    " (add a `properties:` block, see docs/verification.md, or give -p FORMULA)"
-)
+#: Suffixes of PNML files: they cannot hold a ``properties:`` block.
+_PNML_SUFFIXES = (".pnml", ".xml")
 
 
-def _print_report(report: NetReport, show_traces: bool, require_properties: bool) -> None:
+def _how_to_give_properties(file: str) -> str:
+    """What to do about a net file that declares no properties.
+
+    A YAML net gets a ``properties:`` block. A PNML file has nowhere to put one, so the
+    properties go on the command line; a net without events (a P/T net from another tool)
+    is checked on its plain reachability graph.
+
+    Args:
+        file: The net file as the user named it.
+
+    Returns:
+        The advice, one clause without a final full stop.
+    """
+    path = Path(file)
+    if path.suffix.lower() not in _PNML_SUFFIXES:
+        return "add a `properties:` block, see docs/verification.md"
+    try:
+        has_events = bool(load_net(path).events)
+    except UserError:  # it was read a moment ago; if it changed since, give the general advice
+        has_events = True
+    command = f"smartloc verify {shlex.quote(file)} -p deadlock_free -p live -p reversible"
+    if has_events:
+        example = f"`{command}`"
+    else:
+        example = (
+            f"`{command} --graph plain` (the net has no events: check its plain reachability graph)"
+        )
+    return (
+        f"a PNML file has no `properties:` block: give them with -p, e.g. {example}, or"
+        " convert it to YAML (smartloc net convert) and add one; see docs/verification.md"
+    )
+
+
+def _with_formulas(file: str, how: str) -> str:
+    """The advice with "or give -p FORMULA" for a YAML net (a PNML advice says it already)."""
+    return how if Path(file).suffix.lower() in _PNML_SUFFIXES else f"{how}, or give -p FORMULA"
+
+
+def _none_required(advice: str) -> str:
+    """Why a net without properties fails under ``--require-properties``."""
+    return (
+        "no properties, nothing was checked, and --require-properties asks for at least one"
+        f" ({advice})"
+    )
+
+
+def _print_report(report: NetReport, show_traces: bool, require_properties: bool, how: str) -> None:
     console = out_console()
     sizes = ", ".join(
         f"{g.states} {_noun(k, g.states)} ({k}{'' if g.complete else ', truncated'})"
@@ -71,7 +115,7 @@ def _print_report(report: NetReport, show_traces: bool, require_properties: bool
                 (report.file or report.net, "bold"),
                 ": ",
                 ("FAILED", "bold red"),
-                f": {_NONE_REQUIRED}",
+                f": {_none_required(_with_formulas(report.file or report.net, how))}",
             )
         )
         return
@@ -79,9 +123,8 @@ def _print_report(report: NetReport, show_traces: bool, require_properties: bool
         console.print(
             Text.assemble(
                 (report.file or report.net, "bold"),
-                ": no properties, nothing was checked (add a `properties:` block, see"
-                " docs/verification.md; `smartloc analyze` reports deadlocks, liveness and"
-                " bounds without one)",
+                f": no properties, nothing was checked ({how}; `smartloc analyze` reports"
+                " deadlocks, liveness and bounds without one)",
             )
         )
         return
@@ -137,9 +180,11 @@ def _unchecked(outcome: NetOutcome) -> bool:
 def _outcome_json(outcome: NetOutcome, require_properties: bool) -> dict[str, Any]:
     if outcome.report is not None:
         data = outcome.report.to_dict()
+        if _unchecked(outcome):
+            data["hint"] = outcome.hint
         if require_properties and _unchecked(outcome):
             data["passed"] = False
-            data["failure"] = _NONE_REQUIRED
+            data["failure"] = _none_required(outcome.hint)
         return data
     assert outcome.error is not None
     return _error_json(outcome.file, outcome.error)
@@ -260,9 +305,13 @@ def verify(
             if fmt == "text":
                 _print_error(str(path), exc)
             continue
-        outcomes.append(NetOutcome(str(path), report=report, require_properties=require_properties))
+        how = "" if report.properties else _how_to_give_properties(str(path))
+        advice = _with_formulas(str(path), how) if how else ""
+        outcomes.append(
+            NetOutcome(str(path), report=report, require_properties=require_properties, hint=advice)
+        )
         if fmt == "text":
-            _print_report(report, traces, require_properties)
+            _print_report(report, traces, require_properties, how)
     if junit_path is not None:
         written = write_junit(outcomes, junit_path)
         if fmt == "text":
