@@ -5,8 +5,8 @@ an event that is not a string), must not stop the robot. The runtime calls every
 through :func:`guarded`, checks what it returned with :func:`check_estimate` and
 :func:`check_monitor_output`, and records a :class:`Fault` naming the part, its plugin, the
 stage and the reason. A localizer fault raises the ``LocalizerFault`` event, a monitor fault
-``MonitorFault``; the net can route them (the shipped net sends ``LocalizerFault`` to dead
-reckoning).
+``MonitorFault`` (after the other monitors' events); the net can route them (the shipped nets
+send both to dead reckoning, like ``NotLocSucc``: t13 and t13m).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ __all__ = [
 
 #: The event raised when a localizer fails (the shipped net routes it to dead reckoning).
 LOCALIZER_FAULT = "LocalizerFault"
-#: The event raised when a monitor fails.
+#: The event raised when a monitor fails (the shipped nets route it like ``NotLocSucc``).
 MONITOR_FAULT = "MonitorFault"
 
 FaultKind = Literal["localizer", "monitor", "behaviour", "observer", "source"]
