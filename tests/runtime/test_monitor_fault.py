@@ -114,4 +114,7 @@ def test_a_monitor_fault_in_the_first_cycle_never_publishes_the_localizer(
     # LocSucc is dispatched first, so t13m demotes the P7 it reached in the same cycle
     assert "P1" not in first.marking and "P7" not in first.marking
     assert first.pose_source != "localizer"
+    # P6, not P5 (docs/runtime.md): dead reckoning's own pose, no absolute fix behind it
+    assert first.marking == {"P2": 1, "P3": 1, "P6": 1, "P10": 1, "P11": 1}
+    assert first.pose_source == "odometry"
     assert records[1].pose_source == "localizer" and "P7" in records[1].marking
