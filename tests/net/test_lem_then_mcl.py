@@ -87,6 +87,7 @@ def test_the_actions_seed_only_in_the_located_place(net: Net) -> None:
             "LocSucc|NotLocSucc,Obstacles|NotObstacles,SubdivisionLocated",
             "LocSucc|NotLocSucc,Obstacles|NotObstacles",
             "LocalizerFault",
+            "MonitorFault",
         ),
     ],
     ids=["one-event-per-cycle", "monitor-alphabet"],
