@@ -28,6 +28,13 @@ from smartloc.cli import main
 from tests.conftest import REPO
 
 NET = REPO / "nets" / "smart_localization.yaml"
+#: The line of the net that tab.yaml indents with a tab (the first place), "LINE:1" in messages.
+TAB_AT = "tab.yaml:{}:1".format(
+    NET.read_text(encoding="utf-8")
+    .splitlines()
+    .index('  - {id: P1, label: "State: Local Success"}')
+    + 1
+)
 
 _FLASER = "FLASER 3 1.0 2.0 3.0 0 0 0 0 0 0 {t} host {t}\n"
 _TUM = "{t} 0.5 0.25 0 0 0 0 1\n"
@@ -123,7 +130,7 @@ CASES = [
     _case("net-show-folder", "net show {d}/adir", "adir"),
     _case("net-run-empty", "net run {d}/empty.yaml --events LocSucc", "empty.yaml:1:1", "empty"),
     _case("net-show-binary", "net show {d}/bin.yaml", "bin.yaml", "UTF-8"),
-    _case("verify-tab", "verify {d}/tab.yaml", "tab.yaml:17:1", "tabs"),
+    _case("verify-tab", "verify {d}/tab.yaml", TAB_AT, "tabs"),
     _case("analyze-duplicate-key", "analyze -q {d}/dup.yaml", "dup.yaml:4:1", "duplicate key"),
     _case(
         "net-render-wrong-type", "net render {d}/wrongtype.yaml -o {d}/x.dot", "wrongtype.yaml:2"
@@ -182,7 +189,7 @@ CASES = [
     _case("run-missing", "run {d}/absent.yaml", "absent.yaml", "file not found"),
     _case("run-unknown-key", "run {d}/unknownkey.yaml", "unknownkey.yaml:3:1", "colour"),
     _case("run-folder", "run {d}/adir", "adir", "directory"),
-    _case("world-check-tab", "world check {d}/tab.yaml", "tab.yaml:17:1", "tabs"),
+    _case("world-check-tab", "world check {d}/tab.yaml", TAB_AT, "tabs"),
     _case("world-check-empty", "world check {d}/empty.yaml", "empty.yaml:1:1"),
     _case("sim-options-duplicate", "sim corridor --options {d}/dup.yaml --out {d}/s", "dup.yaml"),
     _case("sim-options-missing", "sim corridor --options {d}/absent.yaml", "absent.yaml"),
@@ -237,7 +244,7 @@ CASES = [
         "expected at least 3 items, got 2",
     ),
     _case("map-info-long-origin", "map info {d}/long_origin.yaml", "at most 3 items, got 4"),
-    _case("map-info-tab", "map info {d}/tab.yaml", "tab.yaml:17:1"),
+    _case("map-info-tab", "map info {d}/tab.yaml", TAB_AT),
     _case("map-info-wrong-type", "map info {d}/wrongtype.yaml", "wrongtype.yaml"),
     _case("schema-output-folder", "schema -o {d}/adir", "adir", "directory"),
     # --- outputs whose folder cannot exist (its parent is a file)
