@@ -109,7 +109,7 @@ def path_cmd(folder: Path | None, fmt: str) -> None:
     \b
     Examples:
       smartloc lem cache path
-      SMARTLOC_CACHE_DIR=/tmp/sl smartloc lem cache path --format json
+      SMARTLOC_CACHE_DIR=runs/cache smartloc lem cache path --format json
     """
     where, origin = _folder(folder)
     info = {"folder": str(where), "chosen_by": origin, "exists": where.is_dir()}
