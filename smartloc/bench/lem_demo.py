@@ -55,6 +55,7 @@ __all__ = [
     "judge_pairs",
     "lem_right_from",
     "run_lem_demo_bench",
+    "seeding_line",
     "with_prebuilt_lemset",
     "without_lem_stage",
 ]
@@ -234,6 +235,24 @@ def lem_right_from(records: Any, subdivisions: Any) -> dict[str, Any]:
 
 def _median(values: list[float]) -> float | None:
     return float(statistics.median(values)) if values else None
+
+
+def seeding_line(bar: dict[str, Any]) -> str:
+    """The text line on located and seeded subdivisions of a judged bar (:func:`judge_pairs`).
+
+    The seeded parts are named only when some run seeded (their median is None otherwise).
+    """
+    parts = (
+        ""
+        if bar["median_seeded_parts"] is None
+        else f" (the seeded parts, a median {bar['median_seeded_parts']} subdivisions, held the"
+        f" robot in {bar['seeded_parts_right']})"
+    )
+    return (
+        f"located right {bar['located_right']} of {bar['located']}, seeded right"
+        f" {bar['seeded_right']} of {bar['seeded']}{parts}; wrong absolute poses"
+        f" {bar['wrong_absolute_lem']} with LEM, {bar['wrong_absolute_global']} without"
+    )
 
 
 def judge_pairs(pairs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -534,13 +553,7 @@ def command(
             f" {mark}",
             markup=True,
         )
-        console.print(
-            f"located right {bar['located_right']} of {bar['located']}, seeded right"
-            f" {bar['seeded_right']} of {bar['seeded']} (the seeded parts, a median"
-            f" {bar['median_seeded_parts']} subdivisions, held the robot in"
-            f" {bar['seeded_parts_right']}); wrong absolute poses"
-            f" {bar['wrong_absolute_lem']} with LEM, {bar['wrong_absolute_global']} without"
-        )
+        console.print(seeding_line(bar))
         console.print(
             f"LEM's best subdivision right at its first step in {bar['lem_right_at_first_step']}"
             f" of {bar['seeds']}; right for good (until the first LocSucc) from a median cycle"

@@ -15,6 +15,7 @@ from smartloc.bench.lem_demo import (
     BAR_RATIO,
     judge_pairs,
     lem_right_from,
+    seeding_line,
     with_prebuilt_lemset,
     without_lem_stage,
 )
@@ -83,6 +84,14 @@ def _pair(lem: int, glob: int, seeded: bool | None, *, censored: bool = False) -
         },
         "global": {"time_to_absolute": glob, "censored": False, "wrong_absolute": 2},
     }
+
+
+def test_seeding_line_names_the_parts_only_when_some_run_seeded() -> None:
+    seeded = seeding_line(judge_pairs([_pair(10, 40, True), _pair(20, 50, False)]))
+    assert "a median 2.0 subdivisions, held the robot in 2" in seeded
+    none = seeding_line(judge_pairs([_pair(400, 30, None, censored=True)]))
+    assert "None" not in none and "seeded parts" not in none
+    assert none.startswith("located right 0 of 0, seeded right 0 of 0; wrong absolute poses 1")
 
 
 def test_judge_pairs_medians_ratio_and_bar() -> None:
