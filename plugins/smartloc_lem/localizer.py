@@ -419,9 +419,9 @@ class LemLocalizer:
         if self.options.region == "best":
             return Region(ids[j], polygons[j])
         picked = posterior_parts(self.final, self.options.posterior_mass)
-        picked = picked[: self.options.posterior_max_parts]
-        if picked[0] != j:  # j is the best already; keep it first either way
-            picked = np.concatenate([[j], picked[picked != j]])
+        # j is the located (stable) subdivision: first, whatever the latest posterior's order,
+        # and the cap holds with it (posterior_max_parts in all).
+        picked = np.concatenate([[j], picked[picked != j]])[: self.options.posterior_max_parts]
         return SubdivisionPosterior(
             ids[j],
             polygons[j],

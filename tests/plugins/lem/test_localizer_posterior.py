@@ -178,3 +178,24 @@ def test_the_documented_posterior_variant_is_a_valid_office_config(tmp_path: Pat
     assert (lem.region, lem.posterior_max_parts, lem.first_step_s) == ("posterior", 3, 0.3)
     mcl = next(p for p in loaded.localizers if p.name == "mcl").options
     assert isinstance(mcl, MclOptions) and mcl.seed_candidates == 5
+
+
+def test_a_located_subdivision_not_the_latest_best_comes_first_within_the_cap(
+    office_world: Any, office_lemset: Any
+) -> None:
+    loc, _ = _run(
+        office_lemset,
+        office_world,
+        locate_threshold=1e-6,
+        stable_cycles=1,
+        update_every_s=0.5,
+        region="posterior",
+        posterior_max_parts=3,
+    )
+    n = len(office_lemset.ids)
+    final = np.full(n, 0.01)
+    final[[4, 5, 6]] = [0.5, 0.3, 0.1]  # the latest posterior ranks 4, 5, 6 first
+    loc.final = final / final.sum()
+    region = loc._region(9)  # the located one (9) is none of them
+    assert [p.id for p in region.parts] == [office_lemset.ids[i] for i in (9, 4, 5)]
+    assert region.id == office_lemset.ids[9]
