@@ -47,6 +47,20 @@ def _run(lemset: Any, world: Any, rate_hz: float = 24.0, **options: Any) -> tupl
     return loc, steps
 
 
+def _located_posterior(lemset: Any, world: Any, **options: Any) -> Any:
+    """A localizer run over a trial that locates at its first step with the posterior region."""
+    loc, _ = _run(
+        lemset,
+        world,
+        locate_threshold=1e-6,
+        stable_cycles=1,
+        update_every_s=0.5,
+        region="posterior",
+        **options,
+    )
+    return loc
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     st.lists(st.floats(0.0, 1.0), min_size=1, max_size=30).filter(lambda p: sum(p) > 1e-6),
@@ -76,15 +90,7 @@ def test_posterior_parts_of_one_sure_subdivision_is_that_one() -> None:
 def test_posterior_region_is_the_best_subdivision_with_the_weighted_parts(
     office_world: Any, office_lemset: Any
 ) -> None:
-    loc, _ = _run(
-        office_lemset,
-        office_world,
-        locate_threshold=1e-6,
-        stable_cycles=1,
-        update_every_s=0.5,
-        region="posterior",
-        posterior_mass=0.999,
-    )
+    loc = _located_posterior(office_lemset, office_world, posterior_mass=0.999)
     est = loc.estimate()
     region = est.region
     assert isinstance(region, SubdivisionPosterior) and isinstance(region, WeightedRegions)
@@ -130,15 +136,7 @@ def test_first_step_s_must_be_positive() -> None:
 def test_the_runtime_check_keeps_the_posterior_parts(office_world: Any, office_lemset: Any) -> None:
     from smartloc.runtime.faults import check_estimate
 
-    loc, _ = _run(
-        office_lemset,
-        office_world,
-        locate_threshold=1e-6,
-        stable_cycles=1,
-        update_every_s=0.5,
-        region="posterior",
-        posterior_max_parts=3,
-    )
+    loc = _located_posterior(office_lemset, office_world, posterior_max_parts=3)
     est = loc.estimate()
     checked = check_estimate(est, "localizer 'lem'").region
     assert isinstance(checked, SubdivisionPosterior) and est.region is not None
@@ -183,15 +181,7 @@ def test_the_documented_posterior_variant_is_a_valid_office_config(tmp_path: Pat
 def test_a_located_subdivision_not_the_latest_best_comes_first_within_the_cap(
     office_world: Any, office_lemset: Any
 ) -> None:
-    loc, _ = _run(
-        office_lemset,
-        office_world,
-        locate_threshold=1e-6,
-        stable_cycles=1,
-        update_every_s=0.5,
-        region="posterior",
-        posterior_max_parts=3,
-    )
+    loc = _located_posterior(office_lemset, office_world, posterior_max_parts=3)
     n = len(office_lemset.ids)
     final = np.full(n, 0.01)
     final[[4, 5, 6]] = [0.5, 0.3, 0.1]  # the latest posterior ranks 4, 5, 6 first
