@@ -57,6 +57,7 @@ __all__ = [
     "SampleMode",
     "SetupContext",
     "SourceSpec",
+    "WeightedRegions",
     "hookimpl",
     "hookspec",
     "smartloc_behaviours",
@@ -135,6 +136,29 @@ class Region:
 
     id: str
     polygon: FloatArray
+
+
+@runtime_checkable
+class WeightedRegions(Protocol):
+    """Optional region capability: weighted parts, a posterior over several map regions.
+
+    A localizer may publish such a region (LEM's ``SubdivisionPosterior``); a seeding
+    localizer (MCL) and the ``seed`` behaviour read it.
+
+    The region's own ``id`` and ``polygon`` stay the most probable part (so a consumer that
+    does not know parts sees a plain region); ``parts`` are the regions and
+    ``part_weights`` their (not necessarily normalised) non-negative weights.
+    """
+
+    @property
+    def parts(self) -> tuple[Region, ...]:
+        """The regions, most probable first."""
+        ...
+
+    @property
+    def part_weights(self) -> FloatArray:
+        """``(len(parts),)`` non-negative weights, one per part."""
+        ...
 
 
 @dataclass(frozen=True, eq=False)

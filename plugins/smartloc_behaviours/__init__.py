@@ -35,6 +35,7 @@ from smartloc.hookspecs import (
     Region,
     RegionControl,
     SetupContext,
+    WeightedRegions,
     hookimpl,
 )
 from smartloc.net.model import ActionValue
@@ -242,14 +243,10 @@ class SeedBehaviour:
 
 
 def _part_order(region: Region) -> tuple[str, ...]:
-    """The ids of a region's weighted parts (``parts``, as LEM's posterior has), else its own.
-
-    Read structurally, like MCL's ``WeightedRegions``, so this plugin needs neither.
-    """
-    parts = getattr(region, "parts", None)
-    if not parts:
+    """The ids of a ``WeightedRegions``'s parts, most probable first; else the region's own."""
+    if not isinstance(region, WeightedRegions) or not region.parts:
         return (region.id,)
-    return tuple(str(p.id) for p in parts)
+    return tuple(str(p.id) for p in region.parts)
 
 
 def _part_ids(region: Region) -> frozenset[str]:

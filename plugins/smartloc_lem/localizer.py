@@ -238,8 +238,8 @@ class SubdivisionPosterior(Region):
     ``id`` and ``polygon`` are the most probable subdivision's (a consumer that does not know
     parts seeds there); ``parts`` are the fewest most probable subdivisions holding the
     localizer's ``posterior_mass`` of ``P_final`` (at most ``posterior_max_parts``), most
-    probable first, and ``part_weights`` their ``P_final`` (not renormalised). MCL reads them
-    through its ``WeightedRegions``.
+    probable first, and ``part_weights`` their ``P_final`` (not renormalised). MCL and the seed
+    behaviour read them as a ``smartloc.hookspecs.WeightedRegions``.
     """
 
     parts: tuple[Region, ...]

@@ -619,7 +619,7 @@ class MonteCarloLocalizer:
     def seed_in_region(self, region: Region) -> int:
         """Restart the belief uniformly inside ``region`` (free cells), uniform heading.
 
-        A region with weighted parts (:class:`~smartloc_mcl.region.WeightedRegions`, e.g.
+        A region with weighted parts (:class:`~smartloc.hookspecs.WeightedRegions`, e.g.
         LEM's posterior over several subdivisions) shares the samples among its parts in
         proportion to their weights, uniform inside each; injection then draws the same way.
 

@@ -16,13 +16,12 @@ sensor-resetting localization (Lenser & Veloso 2000).
 from __future__ import annotations
 
 import math
-from typing import Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 
 from smartloc.errors import PluginError
-from smartloc.hookspecs import Region
+from smartloc.hookspecs import Region, WeightedRegions
 from smartloc.maps.grid import OccupancyGrid
 from smartloc.sim.geometry import point_in_polygon
 
@@ -101,26 +100,6 @@ def uniform_in_polygon(
         )
     theta = rng.uniform(-math.pi, math.pi, n)
     return np.column_stack([xy, theta])
-
-
-@runtime_checkable
-class WeightedRegions(Protocol):
-    """A region given as weighted parts: a posterior over several map regions.
-
-    The region's own ``id`` and ``polygon`` stay the most probable part (so a consumer that
-    does not know parts sees a plain region); ``parts`` are the regions and
-    ``part_weights`` their (not necessarily normalised) non-negative weights.
-    """
-
-    @property
-    def parts(self) -> tuple[Region, ...]:
-        """The regions, most probable first."""
-        ...
-
-    @property
-    def part_weights(self) -> FloatArray:
-        """``(len(parts),)`` non-negative weights, one per part."""
-        ...
 
 
 #: ``(polygons, weights)``: a seeding's parts, weights normalised to sum 1.
